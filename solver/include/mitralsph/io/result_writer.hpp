@@ -1,0 +1,91 @@
+#pragma once
+// The run's HDF5 result file (layout: api/hdf5-layout.md) and its XDMF sidecar.
+// All HDF5 calls of the process go through io/ (one global lock, see hdf5_lock.hpp).
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mitralsph/core/types.hpp"
+#include "mitralsph/sim/diagnosis.hpp"
+
+namespace mitralsph {
+
+// One output frame, as flat arrays of N particles (views; the writer copies).
+struct FrameData {
+  Real time = 0;
+  long step = 0;
+  std::span<const Real> position;   // N*2, x0 y0 x1 y1 ...
+  std::span<const Real> velocity;   // N*2
+  std::span<const Real> pressure;   // N
+  std::span<const Real> density;    // N
+  std::span<const std::int32_t> kind;  // N
+  std::span<const std::int64_t> id;    // N
+  std::span<const Real> stress;     // N*4 (Sxx, Sxy, Syy, Szz) or empty
+};
+
+// One sample of a body's time series.
+struct BodySample {
+  Real time = 0;
+  Vec2 force = Vec2::Zero();  // the fluid's force on the body, N/m (2D: per unit depth)
+};
+
+class ResultWriter {
+ public:
+  // Creates (truncates) `path`, writes root attributes, /scene, and the XDMF sidecar name.
+  // `kinds` maps kind names to codes.
+  ResultWriter(const std::filesystem::path& path, const nlohmann::json& scene,
+               const std::map<std::string, int>& kinds);
+  // Reopens an existing result file to continue a resumed run: keeps frames with index
+  // < next_frame and body samples with time <= last_time, drops anything later, and
+  // repairs or rebuilds the file if a crash left it unreadable (keeping what is readable).
+  static std::unique_ptr<ResultWriter> reopen(const std::filesystem::path& path,
+                                              int next_frame, Real last_time);
+  ~ResultWriter();
+  ResultWriter(const ResultWriter&) = delete;
+  ResultWriter& operator=(const ResultWriter&) = delete;
+
+  // Writes /snapshots/NNNNNN (NNNNNN = frameCount()) and flushes; updates the .xmf sidecar.
+  int writeFrame(const FrameData& frame);
+  int frameCount() const;
+  void appendBodySample(const std::string& body, const BodySample& sample);
+  void writeDiagnosis(const Diagnosis& d);
+  void flush();
+  void close();
+
+  struct Impl;
+
+ private:
+  ResultWriter() = default;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reading back (the server serves frames from files that may still be written).
+struct FrameSummary {
+  int index = 0;
+  Real time = 0;
+  long step = 0;
+};
+std::vector<FrameSummary> listFrames(const std::filesystem::path& path);
+
+struct FrameArrays {
+  FrameSummary info;
+  std::vector<Real> position, velocity, pressure, density, stress;
+  std::vector<std::int32_t> kind;
+  std::vector<std::int64_t> id;
+};
+// Reads one frame; `fields` selects datasets by name (empty: all). Throws std::out_of_range
+// when the frame does not exist.
+FrameArrays readFrame(const std::filesystem::path& path, int frame,
+                      const std::vector<std::string>& fields = {});
+
+// The XDMF sidecar's path for a result path (same stem, .xmf).
+std::filesystem::path xdmfPathFor(const std::filesystem::path& h5);
+
+}  // namespace mitralsph

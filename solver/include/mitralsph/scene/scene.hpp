@@ -1,0 +1,112 @@
+#pragma once
+// The scene: every job parameter, as plain structs filled from the JSON scene
+// (api/scene.schema.json). SI units. Filled by sceneFromJson() after validateScene().
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mitralsph/core/types.hpp"
+
+namespace mitralsph {
+
+// value(t) = mean + amplitude * f(t); f = 1 (constant), sin(2 pi t / T) (sine),
+// (1 - cos(pi t / T)) / 2 until t = T and 1 after (ramp). Scalars use x() only.
+struct Waveform {
+  enum class Shape { constant, sine, ramp };
+  Vec2 amplitude = Vec2::Zero();
+  Vec2 mean = Vec2::Zero();
+  Shape shape = Shape::constant;
+  Real period = 1.0;
+
+  Real factor(Real t) const;  // f(t)
+  Vec2 at(Real t) const { return mean + amplitude * factor(t); }
+  Real scalarAt(Real t) const { return at(t).x(); }
+  // Upper bound of |value| over all t (for time-step sizing).
+  Real maxMagnitude() const;
+};
+
+struct Fluid {
+  Real density = 1056.0;
+  Real viscosity = 4e-3;  // dynamic, Pa s
+};
+
+struct Side {
+  enum class Type { wall, symmetry, inlet, outlet, periodic };
+  enum class Profile { uniform, parabolic };
+  Type type = Type::wall;
+  Real wall_velocity = 0.0;  // wall: tangential, +x for bottom/top, +y for left/right
+  Profile profile = Profile::uniform;  // inlet
+  Waveform velocity;                   // inlet: normal velocity into the domain
+  Real pressure = 0.0;                 // outlet
+};
+
+struct Domain {
+  Real length = 0.15;
+  Real height = 0.02;
+  Side left, right, bottom, top;
+};
+
+struct Shape {
+  enum class Type { rectangle, circle, polygon };
+  Type type = Type::rectangle;
+  Vec2 min = Vec2::Zero(), max = Vec2::Zero();  // rectangle
+  Vec2 center = Vec2::Zero();                   // circle
+  Real radius = 0.0;
+  std::vector<Vec2> points;  // polygon, either orientation
+
+  bool contains(const Vec2& p) const;
+  // Signed distance to the boundary: negative inside, positive outside.
+  Real signedDistance(const Vec2& p) const;
+  // Unit outward normal at the boundary point nearest to p.
+  Vec2 outwardNormal(const Vec2& p) const;
+  void bounds(Vec2& lo, Vec2& hi) const;
+};
+
+struct Material {
+  Real density = 1056.0;
+  Real shear_modulus = 1.2e6;
+  Real poisson_ratio = 0.5;       // 0.5: incompressible, pressure from the projection
+  Real artificial_stress = 0.3;   // Monaghan/Gray epsilon; 0 turns it off
+};
+
+struct Body {
+  enum class Kind { wall, elastic };
+  std::string name;
+  Kind kind = Kind::wall;
+  Shape shape;
+  std::optional<Material> material;  // elastic only
+  std::optional<Shape> clamp;
+  std::optional<Real> dx;  // own particle spacing; default: the fluid's
+};
+
+struct Resolution {
+  Real dx = 5e-4;
+};
+
+struct TimeSettings {
+  Real end = 1.0;
+  Real output_interval = 0.01;
+  Real cfl = 0.2;
+};
+
+struct Method {
+  enum class Scheme { isph };
+  enum class Kernel { cubic_spline, wendland_c2 };
+  Scheme scheme = Scheme::isph;
+  Kernel kernel = Kernel::cubic_spline;
+  Real xsph_epsilon = 0.5;
+};
+
+struct Scene {
+  std::optional<Fluid> fluid;  // null: solid-only scene
+  Waveform body_force;
+  Domain domain;
+  std::vector<Body> bodies;
+  Resolution resolution;
+  TimeSettings time;
+  Method method;
+  nlohmann::json source;  // the full scene as run (defaults filled in)
+};
+
+}  // namespace mitralsph

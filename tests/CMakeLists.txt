@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: seconds. One binary per tier; a test file is picked up by being there.
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(mitralsph_unit_tests ${UNIT_SOURCES})
+target_link_libraries(mitralsph_unit_tests PRIVATE mitralsph_solver GTest::gtest_main
+                                                   ${HDF5_C_LIBRARIES})
+target_include_directories(mitralsph_unit_tests PRIVATE ${HDF5_INCLUDE_DIRS}
+                                                        ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mitralsph_unit_tests PRIVATE
+  MITRALSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MITRALSPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(mitralsph_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Validation tests: physics against analytic solutions or published numbers (minutes).
+file(GLOB_RECURSE VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
+if(VALIDATION_SOURCES)
+  add_executable(mitralsph_validation_tests ${VALIDATION_SOURCES})
+  target_link_libraries(mitralsph_validation_tests PRIVATE mitralsph_solver GTest::gtest_main)
+  target_include_directories(mitralsph_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(mitralsph_validation_tests PRIVATE
+    MITRALSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MITRALSPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(mitralsph_validation_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS validation TIMEOUT 900)
+endif()
+
+# Python tests (schema, HDF5 readers, CLI, server end to end) run with Debian's interpreter.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/py)
+  add_test(NAME python_tests
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/py)
+  set_tests_properties(python_tests PROPERTIES LABELS python TIMEOUT 900
+    ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
+  add_subdirectory(integration)
+endif()
+
+# End-to-end tests of the server and clients: real processes on loopback ports (pytest).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+  add_test(NAME e2e_tests
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+  set_tests_properties(e2e_tests PROPERTIES LABELS e2e TIMEOUT 900
+    ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -32,6 +32,14 @@ const nlohmann::json& defaultSceneJson();
 // RFC 7386: objects merge recursively, null removes a member, anything else replaces.
 nlohmann::json mergePatch(nlohmann::json target, const nlohmann::json& patch);
 
+// Merges the patch on the defaults (mergePatch) and fills in what a submitted scene may leave
+// out: a side whose "type" the patch changed keeps only the members the patch gave it (the
+// default side's members belong to another type); omitted optional members (a side's
+// velocity/profile/pressure, a waveform's mean/waveform/period, an elastic body's material
+// members, an absent body_force or bodies list) get their defaults. No validation: the result
+// may be invalid and is what validateScene() checks. Scene::source is this document.
+nlohmann::json fillScene(const nlohmann::json& patch);
+
 // Checks a filled-in scene (defaults merged) against the schema rules and physics.
 // Returns every problem found; empty means valid.
 std::vector<SceneProblem> validateScene(const nlohmann::json& filled);
@@ -39,7 +47,7 @@ std::vector<SceneProblem> validateScene(const nlohmann::json& filled);
 // Converts a valid filled-in scene to structs. Precondition: validateScene() is empty.
 Scene sceneFromJson(const nlohmann::json& filled);
 
-// The whole path: merge the patch on the defaults, validate, convert. Throws SceneError.
+// The whole path: fillScene(patch), validate, convert. Throws SceneError listing every problem.
 Scene loadScene(const nlohmann::json& patch);
 
 }  // namespace mitralsph

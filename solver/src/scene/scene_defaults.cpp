@@ -1,0 +1,45 @@
+// The default scene: the paper's test case (Table I), as read in
+// ../shared/reference/validation.md. api/examples/default.json is this same document; a unit
+// test keeps the two identical.
+#include "mitralsph/scene/scene_json.hpp"
+
+namespace mitralsph {
+
+const nlohmann::json& defaultSceneJson() {
+  static const nlohmann::json kDefault = nlohmann::json::parse(R"({
+  "fluid": {"density": 1056.0, "viscosity": 0.004},
+  "body_force": {"amplitude": [0.0, 0.0], "mean": [0.0, 0.0], "waveform": "constant", "period": 1.0},
+  "domain": {
+    "length": 0.15,
+    "height": 0.02,
+    "left": {
+      "type": "inlet",
+      "profile": "uniform",
+      "velocity": {"amplitude": 0.1, "mean": 0.0, "waveform": "sine", "period": 1.0}
+    },
+    "right": {"type": "outlet", "pressure": 0.0},
+    "bottom": {"type": "wall", "velocity": 0.0},
+    "top": {"type": "symmetry"}
+  },
+  "bodies": [
+    {
+      "name": "leaflet",
+      "kind": "elastic",
+      "shape": {"type": "rectangle", "min": [0.01, 0.0], "max": [0.0105, 0.019]},
+      "material": {
+        "density": 1056.0,
+        "shear_modulus": 1.2e6,
+        "poisson_ratio": 0.5,
+        "artificial_stress": 0.3
+      },
+      "clamp": {"type": "rectangle", "min": [0.0095, -0.002], "max": [0.011, 0.0005]}
+    }
+  ],
+  "resolution": {"dx": 0.0005},
+  "time": {"end": 1.0, "output_interval": 0.01, "cfl": 0.2},
+  "method": {"scheme": "isph", "kernel": "cubic_spline", "xsph_epsilon": 0.5}
+})");
+  return kDefault;
+}
+
+}  // namespace mitralsph

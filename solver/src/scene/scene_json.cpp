@@ -1,0 +1,143 @@
+// sceneFromJson and loadScene: a valid filled-in scene becomes the Scene structs.
+#include "mitralsph/scene/scene_json.hpp"
+
+#include "scene_detail.hpp"
+
+namespace mitralsph {
+namespace scene_detail {
+namespace {
+
+Vec2 vec2(const json& j) {
+  return {j.at(0).get<Real>(), j.at(1).get<Real>()};
+}
+
+// A waveform's amplitude or mean: a number (scalar, stored in x) or [x, y].
+Vec2 waveformValue(const json& j) {
+  return j.is_array() ? vec2(j) : Vec2(j.get<Real>(), 0.0);
+}
+
+Side sideFromJson(const json& j) {
+  static const std::map<std::string, Side::Type> kTypes = {{"wall", Side::Type::wall},
+                                                           {"symmetry", Side::Type::symmetry},
+                                                           {"inlet", Side::Type::inlet},
+                                                           {"outlet", Side::Type::outlet},
+                                                           {"periodic", Side::Type::periodic}};
+  Side side;
+  side.type = kTypes.at(j.at("type").get<std::string>());
+  switch (side.type) {
+    case Side::Type::wall:
+      side.wall_velocity = j.value("velocity", 0.0);
+      break;
+    case Side::Type::inlet:
+      side.profile = j.value("profile", "uniform") == "parabolic" ? Side::Profile::parabolic
+                                                                  : Side::Profile::uniform;
+      side.velocity = waveformFromJson(j.at("velocity"));
+      break;
+    case Side::Type::outlet:
+      side.pressure = j.value("pressure", 0.0);
+      break;
+    case Side::Type::symmetry:
+    case Side::Type::periodic:
+      break;
+  }
+  return side;
+}
+
+Material materialFromJson(const json& j) {
+  Material m;  // members default to the paper's leaflet
+  m.density = j.value("density", m.density);
+  m.shear_modulus = j.value("shear_modulus", m.shear_modulus);
+  m.poisson_ratio = j.value("poisson_ratio", m.poisson_ratio);
+  m.artificial_stress = j.value("artificial_stress", m.artificial_stress);
+  return m;
+}
+
+Body bodyFromJson(const json& j) {
+  Body body;
+  body.name = j.at("name").get<std::string>();
+  body.kind = j.at("kind") == "elastic" ? Body::Kind::elastic : Body::Kind::wall;
+  body.shape = shapeFromJson(j.at("shape"));
+  if (body.kind == Body::Kind::elastic) {
+    body.material = materialFromJson(j.value("material", json::object()));
+    if (j.contains("clamp")) body.clamp = shapeFromJson(j["clamp"]);
+  }
+  if (j.contains("dx")) body.dx = j["dx"].get<Real>();
+  return body;
+}
+
+}  // namespace
+
+Shape shapeFromJson(const json& j) {
+  Shape s;
+  const std::string type = j.at("type");
+  if (type == "rectangle") {
+    s.type = Shape::Type::rectangle;
+    s.min = vec2(j.at("min"));
+    s.max = vec2(j.at("max"));
+  } else if (type == "circle") {
+    s.type = Shape::Type::circle;
+    s.center = vec2(j.at("center"));
+    s.radius = j.at("radius").get<Real>();
+  } else {
+    s.type = Shape::Type::polygon;
+    for (const json& p : j.at("points")) s.points.push_back(vec2(p));
+  }
+  return s;
+}
+
+Waveform waveformFromJson(const json& j) {
+  Waveform w;
+  w.amplitude = waveformValue(j.at("amplitude"));
+  if (j.contains("mean")) w.mean = waveformValue(j["mean"]);
+  const std::string shape = j.value("waveform", "constant");
+  w.shape = shape == "sine"   ? Waveform::Shape::sine
+            : shape == "ramp" ? Waveform::Shape::ramp
+                              : Waveform::Shape::constant;
+  w.period = j.value("period", 1.0);
+  return w;
+}
+
+}  // namespace scene_detail
+
+Scene sceneFromJson(const nlohmann::json& filled) {
+  using namespace scene_detail;
+  Scene scene;
+  if (filled.contains("fluid")) {
+    const json& f = filled["fluid"];
+    scene.fluid = Fluid{f.at("density").get<Real>(), f.at("viscosity").get<Real>()};
+  }
+  if (filled.contains("body_force")) scene.body_force = waveformFromJson(filled["body_force"]);
+  const json& d = filled.at("domain");
+  scene.domain.length = d.at("length").get<Real>();
+  scene.domain.height = d.at("height").get<Real>();
+  scene.domain.left = sideFromJson(d.at("left"));
+  scene.domain.right = sideFromJson(d.at("right"));
+  scene.domain.bottom = sideFromJson(d.at("bottom"));
+  scene.domain.top = sideFromJson(d.at("top"));
+  for (const json& b : filled.value("bodies", json::array()))
+    scene.bodies.push_back(bodyFromJson(b));
+  scene.resolution.dx = filled.at("resolution").at("dx").get<Real>();
+  const json& t = filled.at("time");
+  scene.time = {t.at("end").get<Real>(), t.at("output_interval").get<Real>(),
+                t.at("cfl").get<Real>()};
+  const json& m = filled.at("method");
+  scene.method.scheme = Method::Scheme::isph;
+  scene.method.kernel =
+      m.at("kernel") == "wendland_c2" ? Method::Kernel::wendland_c2 : Method::Kernel::cubic_spline;
+  scene.method.xsph_epsilon = m.at("xsph_epsilon").get<Real>();
+  scene.source = filled;
+  return scene;
+}
+
+Scene loadScene(const nlohmann::json& patch) {
+  if (!patch.is_object()) {
+    throw SceneError(
+        {{"", "type", "a scene must be a JSON object, got " + scene_detail::describe(patch)}});
+  }
+  nlohmann::json filled = fillScene(patch);
+  auto problems = validateScene(filled);
+  if (!problems.empty()) throw SceneError(std::move(problems));
+  return sceneFromJson(filled);
+}
+
+}  // namespace mitralsph

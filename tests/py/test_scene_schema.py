@@ -38,6 +38,7 @@ BAD_SCENES = [
     ("periodic_alone", {"domain": {"left": {"type": "periodic"}}}, "/domain/left/type"),
     ("body_name_with_slash",
      {"bodies": [{"name": "a/b", "kind": "wall", "shape": POST}]}, "/bodies/0/name"),
+    ("body_name_dot_dot", {"bodies": [{"name": "..", "kind": "wall", "shape": POST}]}, "/bodies/0/name"),
     ("body_without_shape", {"bodies": [{"name": "a", "kind": "wall"}]}, "/bodies/0/shape"),
     ("polygon_two_points",
      {"bodies": [{"name": "a", "kind": "wall",

@@ -124,6 +124,7 @@ const RuleCase kRuleCases[] = {
   {"body_name_missing", withBody(std::string(R"({"kind": "wall", )") + kLeafletShape + "}"), "/bodies/0/name", "required"},
   {"body_name_empty", withBody(std::string(R"({"name": "", "kind": "wall", )") + kLeafletShape + "}"), "/bodies/0/name", "pattern"},
   {"body_name_slash", withBody(std::string(R"({"name": "a/b", "kind": "wall", )") + kLeafletShape + "}"), "/bodies/0/name", "pattern"},
+  {"body_name_dot", withBody(std::string(R"({"name": "..", "kind": "wall", )") + kLeafletShape + "}"), "/bodies/0/name", "pattern"},
   {"body_name_too_long", withBody(R"({"name": ")" + std::string(65, 'a') + R"(", "kind": "wall", )" + kLeafletShape + "}"), "/bodies/0/name", "pattern"},
   {"body_name_type", withBody(std::string(R"({"name": 7, "kind": "wall", )") + kLeafletShape + "}"), "/bodies/0/name", "type"},
   {"body_names_unique", R"({"bodies": [

@@ -2,6 +2,8 @@
 #include "json_checker.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace mitralsph::scene_detail {
 namespace {
@@ -48,7 +50,17 @@ std::string describe(const json& value) {
   return text;
 }
 
+std::string describeApprox(Real value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", value);
+  return buf;
+}
+
+// Shortest text that reads back as the same value; whole numbers without a trailing ".0".
 std::string describe(Real value) {
+  if (std::isfinite(value) && value == std::trunc(value) && std::abs(value) < 1e15) {
+    return std::to_string(static_cast<long long>(value));
+  }
   return json(value).dump();
 }
 

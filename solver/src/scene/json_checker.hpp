@@ -22,6 +22,8 @@ std::string childPointer(const std::string& parent, std::size_t index);
 // A value as a message shows it: its JSON text, shortened.
 std::string describe(const json& value);
 std::string describe(Real value);
+// A derived quantity (a thickness, a ratio), to 6 significant digits.
+std::string describeApprox(Real value);
 
 enum class Presence { required, optional };
 

@@ -104,8 +104,8 @@ void checkResolution(JsonChecker& check, const json& scene, SceneFacts& facts) {
     check.report("/resolution/dx", "too_coarse",
                  "dx = " + describe(dx) + " gives " + describe(std::floor(*extent / dx)) +
                      " particles across the channel " + name + " " + describe(*extent) +
-                     "; at least 4 are needed (dx <= " + describe(*extent / kMinParticlesAcross) +
-                     ")");
+                     "; at least 4 are needed (dx <= " +
+                     describeApprox(*extent / kMinParticlesAcross) + ")");
   }
 }
 

@@ -219,12 +219,13 @@ void checkName(JsonChecker& check, const json& body, const std::string& pointer,
                std::set<std::string>& names) {
   const auto name = check.string(body, pointer, "name", Presence::required);
   if (!name) return;
-  // Names become HDF5 group names (/bodies/NAME).
-  static const std::regex kPattern("^[A-Za-z0-9_.-]{1,64}$");
+  // Names become HDF5 group names (/bodies/NAME); a leading '.' would allow "." and "..".
+  static const std::regex kPattern("^[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}$");
   if (!std::regex_match(*name, kPattern)) {
-    check.report(
-        pointer + "/name", "pattern",
-        "name must be 1 to 64 letters, digits, '_', '.' or '-', got " + describe(json(*name)));
+    check.report(pointer + "/name", "pattern",
+                 "name must be 1 to 64 letters, digits, '_', '.' or '-', not starting with '.' "
+                 "or '-', got " +
+                     describe(json(*name)));
   } else if (!names.insert(*name).second) {
     check.report(pointer + "/name", "unique",
                  "body names must be unique; \"" + *name + "\" is used twice");
@@ -260,7 +261,7 @@ void checkBody(JsonChecker& check, const json& body, const std::string& pointer,
 
   if (fields.shape && fields.dx > 0.0 && thickness(*fields.shape) < fields.dx * (1.0 - 1e-9)) {
     check.report(pointer + "/shape", "body_too_thin",
-                 "the body is " + describe(thickness(*fields.shape)) +
+                 "the body is " + describeApprox(thickness(*fields.shape)) +
                      " thick at its thickest, less than one particle spacing dx = " +
                      describe(fields.dx) + "; make it thicker or give the body a smaller dx");
   }

@@ -1,0 +1,518 @@
+openapi: 3.1.0
+info:
+  title: MitralSPH simulation service
+  version: 0.1.0
+  summary: Submit 2D SPH heart-valve simulations, watch them run, fetch frames and HDF5 results.
+  description: |
+    Jobs are long-running operations: a job resource with a `status`, a `progress` and, when it
+    stops, an `error` or a result file. Every error body is `application/problem+json`
+    (RFC 9457) with our `errors: [{pointer, rule, message}]` for validation problems.
+    All quantities are SI. The scene format is `scene.schema.json`; the result file layout is
+    `hdf5-layout.md`.
+servers:
+  - url: http://127.0.0.1:8080
+tags:
+  - name: jobs
+  - name: results
+  - name: scene
+  - name: system
+paths:
+  /v1/jobs:
+    post:
+      tags: [jobs]
+      operationId: submitJob
+      summary: Submit a job (the scene is validated and its memory estimated before it is queued)
+      parameters:
+        - name: Idempotency-Key
+          in: header
+          required: false
+          description: |
+            A retried submit with the same key and the same body returns the same job
+            (header `Idempotent-Replayed: true`); the same key with another body is 422.
+          schema: {type: string, minLength: 1, maxLength: 255}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/JobRequest'}
+            examples:
+              default_scene: {value: {scene: {}}}
+              short_channel:
+                value:
+                  scene: {bodies: [], time: {end: 0.05}}
+                  priority: 1
+                  tags: [demo]
+                  limits: {wall_time_s: 600}
+      responses:
+        '201':
+          description: Queued (or, with a known Idempotency-Key, the job first created with it)
+          headers:
+            Location: {schema: {type: string}, description: /v1/jobs/{id}}
+            ETag: {$ref: '#/components/headers/ETag'}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/BadRequest'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+    get:
+      tags: [jobs]
+      operationId: listJobs
+      summary: List jobs, newest first, paginated
+      parameters:
+        - {name: status, in: query, schema: {$ref: '#/components/schemas/JobStatus'}}
+        - {name: tag, in: query, schema: {type: string}}
+        - name: page_size
+          in: query
+          description: default 20, at most 100
+          schema: {type: integer, minimum: 1, maximum: 100}
+        - name: page_token
+          in: query
+          description: the `next_page_token` of the previous page (opaque)
+          schema: {type: string}
+      responses:
+        '200':
+          description: One page
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/JobPage'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+  /v1/jobs/{id}:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJob
+      summary: The job resource (poll with If-None-Match for 304)
+      parameters:
+        - {name: If-None-Match, in: header, schema: {type: string}}
+      responses:
+        '200':
+          description: The job
+          headers:
+            ETag: {$ref: '#/components/headers/ETag'}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '304': {description: Not modified since the ETag given}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      tags: [jobs]
+      operationId: deleteJob
+      summary: Remove a finished job (succeeded, failed or cancelled) and its files
+      responses:
+        '204': {description: Removed}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /v1/jobs/{id}/cancel:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: cancelJob
+      summary: Cancel a queued or running job (a running one stops within about a second)
+      responses:
+        '200':
+          description: |
+            The job: `cancelled` when it was queued; a running job stays `running` until its
+            worker has stopped, then turns `cancelled`.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /v1/jobs/{id}/events:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: jobEvents
+      summary: Server-Sent Events of the job, from the start or after Last-Event-ID
+      description: |
+        Events: `progress` (data: ProgressEvent), `snapshot` (data: SnapshotEvent) each time a
+        frame is written, `status` (data: StatusEvent) at every status change. The stream ends
+        after the `status` event of a final status (succeeded, failed, cancelled). Event ids are
+        persisted: reconnect with `Last-Event-ID` to get what was missed. While nothing
+        happens a comment line `: heartbeat` is sent every 15 s.
+      parameters:
+        - {name: Last-Event-ID, in: header, schema: {type: string, pattern: '^[0-9]+$'}}
+        - {name: last_event_id, in: query, description: same as the header, for clients that cannot set headers, schema: {type: integer, minimum: 0}}
+      responses:
+        '200':
+          description: The event stream
+          content:
+            text/event-stream:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/jobs/{id}/snapshots:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [results]
+      operationId: listSnapshots
+      summary: The frames written so far
+      responses:
+        '200':
+          description: Frames in order
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/SnapshotList'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/jobs/{id}/snapshots/{frame}:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+      - name: frame
+        in: path
+        required: true
+        description: index of /snapshots/NNNNNN in the result file, from 0
+        schema: {type: integer, minimum: 0}
+    get:
+      tags: [results]
+      operationId: getSnapshot
+      summary: One frame as JSON
+      parameters:
+        - name: fields
+          in: query
+          description: comma-separated subset of position,velocity,pressure,density,kind,id,stress (default all but stress)
+          schema: {type: string}
+          example: position,velocity,kind
+        - name: stride
+          in: query
+          description: keep only the particles whose id is a multiple of k
+          schema: {type: integer, minimum: 1, default: 1}
+      responses:
+        '200':
+          description: The frame
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Frame'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/jobs/{id}/result:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [results]
+      operationId: getResult
+      summary: The run's HDF5 file (layout in hdf5-layout.md), once the job has stopped
+      parameters:
+        - {name: Range, in: header, description: 'one range, bytes=a-b, bytes=a- or bytes=-n', schema: {type: string}}
+        - {name: If-Range, in: header, description: an ETag of this file, schema: {type: string}}
+      responses:
+        '200':
+          description: The whole file (Content-Disposition names it ID.h5)
+          headers:
+            ETag: {$ref: '#/components/headers/ETag'}
+            Accept-Ranges: {schema: {type: string, const: bytes}}
+            Content-Disposition: {schema: {type: string}}
+          content:
+            application/x-hdf5:
+              schema: {type: string, contentMediaType: application/x-hdf5}
+        '206':
+          description: The requested range
+          headers:
+            Content-Range: {schema: {type: string}}
+            ETag: {$ref: '#/components/headers/ETag'}
+          content:
+            application/x-hdf5:
+              schema: {type: string, contentMediaType: application/x-hdf5}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+  /v1/jobs/{id}/result.xmf:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [results]
+      operationId: getResultXdmf
+      summary: The XDMF sidecar for ParaView; it refers to the HDF5 file as ID.h5
+      responses:
+        '200':
+          description: XDMF (XML)
+          content:
+            application/xml:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /v1/scene/defaults:
+    get:
+      tags: [scene]
+      operationId: sceneDefaults
+      summary: The default scene (the paper's test case); a submitted scene is a merge patch on it
+      responses:
+        '200':
+          description: The default scene
+          content:
+            application/json:
+              schema: {$ref: './scene.schema.json'}
+  /v1/scene/check:
+    post:
+      tags: [scene]
+      operationId: checkScene
+      summary: Validate a scene and return it filled in, with its particle count and memory estimate
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: './scene.schema.json'}
+      responses:
+        '200':
+          description: Valid
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/SceneCheck'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+  /healthz:
+    get:
+      tags: [system]
+      operationId: health
+      responses:
+        '200':
+          description: Serving
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Health'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+  /metrics:
+    get:
+      tags: [system]
+      operationId: metrics
+      summary: Prometheus text format
+      responses:
+        '200':
+          description: Metrics
+          content:
+            text/plain:
+              schema: {type: string}
+components:
+  parameters:
+    JobId:
+      name: id
+      in: path
+      required: true
+      schema: {type: string, pattern: '^[0-9a-f]{16}$'}
+  headers:
+    ETag:
+      description: changes whenever the resource changes
+      schema: {type: string}
+  responses:
+    BadRequest:
+      description: Malformed request (bad JSON, a bad query parameter)
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Unprocessable:
+      description: Well-formed but refused (scene breaks the schema or physics, memory estimate over the cap, Idempotency-Key reused with another body)
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    NotFound:
+      description: No such job, frame or route
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Conflict:
+      description: The job's status does not allow this now
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    TooLarge:
+      description: The request body is larger than the server's limit
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    RangeNotSatisfiable:
+      description: The Range lies outside the file (Content-Range gives its size)
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Unavailable:
+      description: Shutting down or overloaded; retry after Retry-After seconds
+      headers:
+        Retry-After: {schema: {type: integer}}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+  schemas:
+    JobStatus:
+      type: string
+      enum: [queued, running, succeeded, failed, cancelled]
+    JobRequest:
+      type: object
+      additionalProperties: false
+      required: [scene]
+      properties:
+        scene:
+          description: a merge patch on the default scene (`{}` is the default scene)
+          $ref: './scene.schema.json'
+        priority:
+          type: integer
+          minimum: -1000
+          maximum: 1000
+          default: 0
+          description: higher runs first; equal priorities run in submission order
+        tags:
+          type: array
+          maxItems: 32
+          items: {type: string, minLength: 1, maxLength: 64}
+        limits: {$ref: '#/components/schemas/JobLimits'}
+    JobLimits:
+      type: object
+      additionalProperties: false
+      properties:
+        wall_time_s:
+          type: number
+          exclusiveMinimum: 0
+          description: the job is stopped and failed past this much run time
+        memory_mb:
+          type: number
+          exclusiveMinimum: 0
+          description: refuse the job when its memory estimate exceeds this (the server's own cap applies too)
+    Job:
+      type: object
+      required: [id, status, progress, sim_time, step, steps_per_s, eta_s, priority, tags, created_at, started_at, finished_at, error]
+      properties:
+        id: {type: string}
+        status: {$ref: '#/components/schemas/JobStatus'}
+        progress: {type: number, minimum: 0, maximum: 1}
+        sim_time: {type: number, description: simulated time reached, s}
+        end_time: {type: number, description: the scene's time.end, s}
+        step: {type: integer, minimum: 0}
+        steps_per_s: {type: number, minimum: 0}
+        eta_s: {type: [number, 'null'], description: estimated seconds to the end, null when unknown}
+        priority: {type: integer}
+        tags: {type: array, items: {type: string}}
+        limits: {$ref: '#/components/schemas/JobLimits'}
+        particles: {type: integer, description: particles at t = 0 (estimate)}
+        memory_estimate_mb: {type: number}
+        frames: {type: integer, description: frames written so far}
+        attempts: {type: integer, description: times a worker has started (or resumed) the job}
+        created_at: {type: string, format: date-time}
+        started_at: {type: [string, 'null'], format: date-time}
+        finished_at: {type: [string, 'null'], format: date-time}
+        error:
+          description: why the job failed; for an unstable run `diagnosis` holds the solver's diagnosis
+          oneOf:
+            - type: 'null'
+            - $ref: '#/components/schemas/Problem'
+        links:
+          type: object
+          additionalProperties: {type: string}
+    JobPage:
+      type: object
+      required: [jobs, next_page_token]
+      properties:
+        jobs: {type: array, items: {$ref: '#/components/schemas/Job'}}
+        next_page_token: {type: string, description: empty on the last page}
+    SnapshotList:
+      type: object
+      required: [job, frames]
+      properties:
+        job: {type: string}
+        frames:
+          type: array
+          items: {$ref: '#/components/schemas/SnapshotInfo'}
+    SnapshotInfo:
+      type: object
+      required: [index, time, step]
+      properties:
+        index: {type: integer, minimum: 0}
+        time: {type: number}
+        step: {type: integer}
+        url: {type: string}
+    Vec2List:
+      type: array
+      items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+    Frame:
+      type: object
+      required: [frame, time, step, count]
+      properties:
+        frame: {type: integer}
+        time: {type: number}
+        step: {type: integer}
+        count: {type: integer, description: particles in this answer (after stride)}
+        stride: {type: integer}
+        units: {type: object, additionalProperties: {type: string}}
+        position: {$ref: '#/components/schemas/Vec2List'}
+        velocity: {$ref: '#/components/schemas/Vec2List'}
+        pressure: {type: array, items: {type: number}}
+        density: {type: array, items: {type: number}}
+        kind: {type: array, items: {type: integer}}
+        id: {type: array, items: {type: integer}}
+        stress:
+          description: deviatoric stress (Sxx, Sxy, Syy, Szz) per particle, empty for fluid-only runs
+          type: array
+          items: {type: array, items: {type: number}, minItems: 4, maxItems: 4}
+    ProgressEvent:
+      type: object
+      required: [progress, sim_time, step, steps_per_s, eta_s]
+      properties:
+        progress: {type: number}
+        sim_time: {type: number}
+        step: {type: integer}
+        steps_per_s: {type: number}
+        eta_s: {type: [number, 'null']}
+    SnapshotEvent:
+      type: object
+      required: [frame, time, step]
+      properties:
+        frame: {type: integer}
+        time: {type: number}
+        step: {type: integer}
+    StatusEvent:
+      type: object
+      required: [status, error]
+      properties:
+        status: {$ref: '#/components/schemas/JobStatus'}
+        error:
+          oneOf:
+            - type: 'null'
+            - $ref: '#/components/schemas/Problem'
+    SceneCheck:
+      type: object
+      required: [scene, particles, memory_bytes, fits]
+      properties:
+        scene: {$ref: './scene.schema.json'}
+        particles: {type: integer}
+        fluid_particles: {type: integer}
+        memory_bytes: {type: number}
+        memory_mb: {type: number}
+        max_job_memory_mb: {type: number}
+        fits: {type: boolean, description: the estimate is within the server's memory cap}
+        h: {type: number, description: smoothing length, m}
+        dt_estimate: {type: number, description: first time step, s}
+        steps_estimate: {type: integer}
+    Health:
+      type: object
+      required: [status]
+      properties:
+        status: {type: string, enum: [ok, draining]}
+        queued: {type: integer}
+        running: {type: integer}
+    Problem:
+      type: object
+      description: RFC 9457 problem details
+      required: [type, title, status]
+      properties:
+        type: {type: string, description: 'urn:mitralsph:problem:SLUG'}
+        title: {type: string}
+        status: {type: integer}
+        detail: {type: string}
+        instance: {type: string}
+        errors:
+          type: array
+          items:
+            type: object
+            required: [message]
+            properties:
+              pointer: {type: string, description: RFC 6901 pointer into the request body}
+              parameter: {type: string, description: the query parameter or header at fault}
+              rule: {type: string}
+              message: {type: string}
+        diagnosis: {type: object, description: the solver's diagnosis of an unstable run}
+        step: {type: integer}
+        time: {type: number}

@@ -1,0 +1,28 @@
+#include "api/routes.hpp"
+
+namespace mitralsph::server::api {
+
+std::vector<http::Route> buildRoutes(ApiContext& c) {
+  using http::Access;
+  auto bind = [&c](http::Response (*f)(ApiContext&, const http::Request&)) {
+    return [&c, f](const http::Request& r) { return f(c, r); };
+  };
+  return {
+      {"POST", "/v1/jobs", Access::submit, bind(submitJob)},
+      {"GET", "/v1/jobs", Access::read, bind(listJobs)},
+      {"GET", "/v1/jobs/{id}", Access::read, bind(getJob)},
+      {"DELETE", "/v1/jobs/{id}", Access::submit, bind(deleteJob)},
+      {"POST", "/v1/jobs/{id}/cancel", Access::submit, bind(cancelJob)},
+      {"GET", "/v1/jobs/{id}/events", Access::read, bind(jobEvents)},
+      {"GET", "/v1/jobs/{id}/snapshots", Access::read, bind(listSnapshots)},
+      {"GET", "/v1/jobs/{id}/snapshots/{frame}", Access::read, bind(getSnapshot)},
+      {"GET", "/v1/jobs/{id}/result", Access::read, bind(getResult)},
+      {"GET", "/v1/jobs/{id}/result.xmf", Access::read, bind(getResultXdmf)},
+      {"GET", "/v1/scene/defaults", Access::read, bind(sceneDefaults)},
+      {"POST", "/v1/scene/check", Access::read, bind(checkScene)},
+      {"GET", "/healthz", Access::open, bind(health)},
+      {"GET", "/metrics", Access::admin, bind(metrics)},
+  };
+}
+
+}  // namespace mitralsph::server::api

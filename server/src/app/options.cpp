@@ -1,0 +1,124 @@
+#include "app/options.hpp"
+
+#include <charconv>
+#include <functional>
+#include <map>
+
+namespace mitralsph::server::app {
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: mitralsph-server [options]
+
+  --listen ADDRESS            address to listen on (default 127.0.0.1)
+  --port N                    port (default 8080; 0 picks a free one and prints it)
+  --data DIR                  job store (SQLite) and job files (default ./data)
+  --executor local            where jobs run (default local worker threads)
+  --workers N                 jobs run at once (default 2)
+  --threads-per-job N         solver threads of each job (default 1)
+  --max-job-memory-mb MB      refuse scenes estimated above this (default 4096)
+  --checkpoint-interval-s S   wall-clock seconds between restart points (default 60)
+  --io-threads N              HTTP I/O threads (default 2)
+  --handler-threads N         request handler threads (default 4)
+  --max-body-bytes N          request body limit (default 4194304)
+  --read-timeout-s S          time to send a whole request (default 30)
+  --idle-timeout-s S          keep-alive wait for the next request (default 60)
+  --write-timeout-s S         time for each write to the client (default 30)
+  --heartbeat-s S             event-stream heartbeat when idle (default 15)
+  --progress-interval-s S     stored progress events per job at most this often (default 0.5)
+  --shutdown-grace-s S        wait for answers in flight on SIGTERM (default 10)
+  --max-connections N         open connections at most (default 512)
+)";
+
+template <class T>
+bool number(const std::string& s, T& out) {
+  if constexpr (std::is_floating_point_v<T>) {
+    try {
+      std::size_t pos = 0;
+      out = static_cast<T>(std::stod(s, &pos));
+      return pos == s.size();
+    } catch (...) {
+      return false;
+    }
+  } else {
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && p == s.data() + s.size();
+  }
+}
+
+}  // namespace
+
+std::optional<Options> parseOptions(const std::vector<std::string>& args, std::string& message,
+                                    bool& ok) {
+  Options o;
+  ok = false;
+  using Setter = std::function<bool(const std::string&)>;
+  auto positive = [](auto& field) {
+    return [&field](const std::string& v) { return number(v, field) && field > 0; };
+  };
+  auto nonNegative = [](auto& field) {
+    return [&field](const std::string& v) { return number(v, field) && field >= 0; };
+  };
+  const std::map<std::string, Setter> setters = {
+      {"--listen",
+       [&](const std::string& v) {
+         o.listen = v;
+         return !v.empty();
+       }},
+      {"--port", [&](const std::string& v) { return number(v, o.port); }},
+      {"--data",
+       [&](const std::string& v) {
+         o.data = v;
+         return !v.empty();
+       }},
+      {"--executor",
+       [&](const std::string& v) {
+         o.executor = v;
+         return v == "local";
+       }},
+      {"--workers", positive(o.workers)},
+      {"--threads-per-job", nonNegative(o.threads_per_job)},
+      {"--max-job-memory-mb", positive(o.max_job_memory_mb)},
+      {"--checkpoint-interval-s", positive(o.checkpoint_interval_s)},
+      {"--io-threads", positive(o.io_threads)},
+      {"--handler-threads", positive(o.handler_threads)},
+      {"--max-body-bytes", positive(o.max_body_bytes)},
+      {"--read-timeout-s", positive(o.read_timeout_s)},
+      {"--idle-timeout-s", positive(o.idle_timeout_s)},
+      {"--write-timeout-s", positive(o.write_timeout_s)},
+      {"--heartbeat-s", positive(o.heartbeat_s)},
+      {"--progress-interval-s", nonNegative(o.progress_interval_s)},
+      {"--shutdown-grace-s", nonNegative(o.shutdown_grace_s)},
+      {"--max-connections", positive(o.max_connections)},
+  };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string key = args[i], value;
+    if (key == "-h" || key == "--help") {
+      message = kUsage;
+      ok = true;
+      return std::nullopt;
+    }
+    if (const auto eq = key.find('='); eq != std::string::npos) {
+      value = key.substr(eq + 1);
+      key = key.substr(0, eq);
+    } else if (i + 1 < args.size()) {
+      value = args[++i];
+    } else {
+      message = "option " + key + " needs a value\n" + kUsage;
+      return std::nullopt;
+    }
+    auto it = setters.find(key);
+    if (it == setters.end()) {
+      message = "unknown option " + key + "\n" + kUsage;
+      return std::nullopt;
+    }
+    if (!it->second(value)) {
+      message = "bad value '" + value + "' for " + key +
+                (key == "--executor" ? " (only 'local' exists so far)" : "") + "\n";
+      return std::nullopt;
+    }
+  }
+  return o;
+}
+
+}  // namespace mitralsph::server::app

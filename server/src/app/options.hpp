@@ -1,0 +1,35 @@
+#pragma once
+// Command-line options of mitralsph-server; every one has a default, so no option is needed.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mitralsph::server::app {
+
+struct Options {
+  std::string listen = "127.0.0.1";
+  unsigned short port = 8080;
+  std::filesystem::path data = "data";
+  std::string executor = "local";
+  int workers = 2;
+  int threads_per_job = 1;
+  double max_job_memory_mb = 4096;
+  double checkpoint_interval_s = 60;
+  int io_threads = 2;
+  int handler_threads = 4;
+  std::size_t max_body_bytes = 4u << 20;
+  double read_timeout_s = 30;
+  double idle_timeout_s = 60;
+  double write_timeout_s = 30;
+  double heartbeat_s = 15;
+  double progress_interval_s = 0.5;
+  double shutdown_grace_s = 10;
+  int max_connections = 512;
+};
+
+// Parses argv; returns nullopt and fills `message` for --help (ok = true) or an error.
+std::optional<Options> parseOptions(const std::vector<std::string>& args, std::string& message,
+                                    bool& ok);
+
+}  // namespace mitralsph::server::app

@@ -1,0 +1,55 @@
+#pragma once
+// Where jobs run. The job service hands out work and takes reports through JobLifecycle; an
+// Executor (local worker threads now, a cluster scheduler later) decides where the work runs.
+// Neither the API nor the store knows which executor is in use.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "jobs/job.hpp"
+#include "mitralsph/sim/simulation.hpp"
+
+namespace mitralsph::server::jobs {
+
+// One unit of work: a job that has just turned running.
+struct JobTicket {
+  std::string id;
+  nlohmann::json scene;  // filled in
+  JobLimits limits;
+  double wall_s_used = 0;  // by earlier attempts
+  std::filesystem::path folder, result, checkpoint;
+  bool resume = false;  // a checkpoint and a result file from an earlier attempt exist
+};
+
+struct RunReport {
+  enum class End { succeeded, failed, cancelled, interrupted };
+  End end = End::failed;
+  nlohmann::json error;  // a problem object when failed
+  double wall_s = 0;     // run time of this attempt
+};
+
+// Implemented by the job service; called from executor threads.
+class JobLifecycle {
+ public:
+  virtual ~JobLifecycle() = default;
+  virtual std::optional<JobTicket> claimNext() = 0;
+  virtual void reportProgress(const std::string& id, const Progress& p) = 0;
+  virtual void reportFrame(const std::string& id, const FrameInfo& f) = 0;
+  virtual void reportFinished(const std::string& id, const RunReport& r) = 0;
+};
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  virtual void start(JobLifecycle& lifecycle) = 0;
+  // A job was queued: look for work now.
+  virtual void notifyQueued() = 0;
+  // Stops a running job for good (it ends cancelled); false when it is not running here.
+  virtual bool cancel(const std::string& id) = 0;
+  // Stops every running job so that it can resume later (each checkpoints and ends
+  // interrupted), and takes no more work. Returns when all have stopped.
+  virtual void shutdown() = 0;
+};
+
+}  // namespace mitralsph::server::jobs

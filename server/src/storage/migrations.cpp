@@ -1,0 +1,89 @@
+#include "storage/migrations.hpp"
+
+#include <array>
+#include <string_view>
+
+namespace mitralsph::server::storage {
+
+namespace {
+
+// Append only: a released migration is never edited.
+constexpr std::array<std::string_view, 1> kMigrations = {
+    R"sql(
+CREATE TABLE jobs (
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT NOT NULL UNIQUE,
+  tenant TEXT NOT NULL DEFAULT '',
+  status TEXT NOT NULL,
+  priority INTEGER NOT NULL DEFAULT 0,
+  tags TEXT NOT NULL DEFAULT '[]',
+  limits TEXT NOT NULL DEFAULT '{}',
+  scene TEXT NOT NULL,
+  end_time REAL NOT NULL DEFAULT 0,
+  particles INTEGER NOT NULL DEFAULT 0,
+  memory_bytes REAL NOT NULL DEFAULT 0,
+  progress REAL NOT NULL DEFAULT 0,
+  sim_time REAL NOT NULL DEFAULT 0,
+  step INTEGER NOT NULL DEFAULT 0,
+  steps_per_s REAL NOT NULL DEFAULT 0,
+  eta_s REAL,
+  created_at TEXT NOT NULL,
+  started_at TEXT,
+  finished_at TEXT,
+  error TEXT,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  wall_s REAL NOT NULL DEFAULT 0,
+  version INTEGER NOT NULL DEFAULT 1
+);
+CREATE INDEX jobs_queue ON jobs(status, priority DESC, seq);
+CREATE INDEX jobs_tenant ON jobs(tenant, seq);
+CREATE TABLE job_history (
+  job_id TEXT NOT NULL,
+  status TEXT NOT NULL,
+  at TEXT NOT NULL,
+  reason TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX job_history_job ON job_history(job_id);
+CREATE TABLE events (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  job_id TEXT NOT NULL,
+  type TEXT NOT NULL,
+  data TEXT NOT NULL,
+  at TEXT NOT NULL
+);
+CREATE INDEX events_job ON events(job_id, id);
+CREATE TABLE frames (
+  job_id TEXT NOT NULL,
+  frame INTEGER NOT NULL,
+  time REAL NOT NULL,
+  step INTEGER NOT NULL,
+  PRIMARY KEY (job_id, frame)
+);
+CREATE TABLE idempotency_keys (
+  tenant TEXT NOT NULL,
+  key TEXT NOT NULL,
+  body_hash TEXT NOT NULL,
+  job_id TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  PRIMARY KEY (tenant, key)
+);
+)sql",
+};
+
+}  // namespace
+
+void migrate(Database& db) {
+  auto version_stmt = db.prepare("PRAGMA user_version");
+  version_stmt.step();
+  const auto current = version_stmt.int64(0);
+  version_stmt.reset();
+  for (std::size_t v = static_cast<std::size_t>(current); v < kMigrations.size(); ++v) {
+    Transaction tx(db);
+    db.exec(kMigrations[v]);
+    db.exec("PRAGMA user_version = " + std::to_string(v + 1));
+    tx.commit();
+  }
+}
+
+}  // namespace mitralsph::server::storage

@@ -37,7 +37,8 @@ const nlohmann::json& defaultSceneJson() {
   ],
   "resolution": {"dx": 0.0005},
   "time": {"end": 1.0, "output_interval": 0.01, "cfl": 0.2},
-  "method": {"scheme": "isph", "kernel": "cubic_spline", "xsph_epsilon": 0.5}
+  "method": {"scheme": "isph", "kernel": "cubic_spline", "xsph_epsilon": 0.5,
+             "pressure_gradient": "difference", "shifting": 2, "density_relaxation": 1}
 })");
   return kDefault;
 }

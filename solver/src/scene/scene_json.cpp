@@ -125,6 +125,11 @@ Scene sceneFromJson(const nlohmann::json& filled) {
   scene.method.kernel =
       m.at("kernel") == "wendland_c2" ? Method::Kernel::wendland_c2 : Method::Kernel::cubic_spline;
   scene.method.xsph_epsilon = m.at("xsph_epsilon").get<Real>();
+  scene.method.pressure_gradient = m.at("pressure_gradient") == "symmetric"
+                                       ? Method::PressureGradient::symmetric
+                                       : Method::PressureGradient::difference;
+  scene.method.shifting = m.at("shifting").get<Real>();
+  scene.method.density_relaxation = m.at("density_relaxation").get<Real>();
   scene.source = filled;
   return scene;
 }

@@ -119,12 +119,21 @@ void checkTime(JsonChecker& check, const json& scene) {
 
 void checkMethod(JsonChecker& check, const json& scene) {
   const json* method = check.member(scene, "", "method", Presence::required);
-  if (!method || !check.object(*method, "/method", {"scheme", "kernel", "xsph_epsilon"})) return;
+  if (!method ||
+      !check.object(*method, "/method",
+                    {"scheme", "kernel", "xsph_epsilon", "pressure_gradient", "shifting",
+                     "density_relaxation"}))
+    return;
   check.enumeration(*method, "/method", "scheme", {"isph"}, Presence::required);
   check.enumeration(*method, "/method", "kernel", {"cubic_spline", "wendland_c2"},
                     Presence::required);
   check.number(*method, "/method", "xsph_epsilon", Presence::required,
                Range().atLeast(0.0).below(1.0));
+  check.enumeration(*method, "/method", "pressure_gradient", {"symmetric", "difference"},
+                    Presence::required);
+  check.number(*method, "/method", "shifting", Presence::required, Range().atLeast(0.0).atMost(10.0));
+  check.number(*method, "/method", "density_relaxation", Presence::required,
+               Range().atLeast(0.0).atMost(1.0));
 }
 
 // Open boundaries create and remove fluid particles; a scene without fluid cannot have them.

@@ -35,7 +35,7 @@ struct Side {
   enum class Type { wall, symmetry, inlet, outlet, periodic };
   enum class Profile { uniform, parabolic };
   Type type = Type::wall;
-  Real wall_velocity = 0.0;  // wall: tangential, +x for bottom/top, +y for left/right
+  Real wall_velocity = 0.0;            // wall: tangential, +x for bottom/top, +y for left/right
   Profile profile = Profile::uniform;  // inlet
   Waveform velocity;                   // inlet: normal velocity into the domain
   Real pressure = 0.0;                 // outlet
@@ -66,8 +66,8 @@ struct Shape {
 struct Material {
   Real density = 1056.0;
   Real shear_modulus = 1.2e6;
-  Real poisson_ratio = 0.5;       // 0.5: incompressible, pressure from the projection
-  Real artificial_stress = 0.3;   // Monaghan/Gray epsilon; 0 turns it off
+  Real poisson_ratio = 0.5;      // 0.5: incompressible, pressure from the projection
+  Real artificial_stress = 0.3;  // Monaghan/Gray epsilon; 0 turns it off
 };
 
 struct Body {
@@ -96,6 +96,14 @@ struct Method {
   Scheme scheme = Scheme::isph;
   Kernel kernel = Kernel::cubic_spline;
   Real xsph_epsilon = 0.5;
+  // Pressure gradient of the projection: the paper's symmetric form (Eq. 24) or the
+  // difference form sum_b V_b (P_b - P_a) grad W_ab / rho_a, exact for a constant pressure.
+  // The symmetric form turns the channel's background pressure into spurious forces where
+  // buffer and fluid lattices meet; it blew up at t = 0.045 s on the paper's channel.
+  enum class PressureGradient { symmetric, difference };
+  PressureGradient pressure_gradient = PressureGradient::difference;
+  Real shifting = 2;            // Lind et al. 2012 coefficient A; 0: off (the paper)
+  Real density_relaxation = 1;  // weight of (rho0 - rho) in the PPE source; 1: the paper
 };
 
 struct Scene {

@@ -1,0 +1,69 @@
+#pragma once
+// The pressure Poisson equation of the projection (paper Eq. 22), discretised with the
+// Laplacian of Eq. 13 (Cummins & Rudman 1999) and solved as one sparse linear system:
+//   fluid a:   sum_b k_ab (P_a - P_b) = -(rho0 - rho*_a) / (rho0 dt^2),
+//              k_ab = -8 m_b (r_ab . grad W_ab) / ((rho_a + rho_b)^2 (r_ab^2 + eta^2)) > 0;
+//   wall and inlet-buffer w (pressure extrapolated from the fluid, Adami et al. 2012):
+//              sum_f W_wf (P_w - P_f) = sum_f rho_f (g - a_w) . (x_w - x_f) W_wf;
+//   outlet-buffer o (Dirichlet): P_o = p_out.
+// Images stand for their owners. Without any Dirichlet row the pressure's free constant is
+// fixed by pinning one fluid particle, then shifting to zero mean over the fluid.
+// Solved by BiCGSTAB (the system is not symmetric) preconditioned by an incomplete LU
+// factorisation, warm-started from the previous step's pressure. The factorisation is reused
+// while the particle set keeps its size and order (the matrix changes little from step to
+// step; a stale preconditioner costs iterations, never accuracy) and refreshed when its
+// iteration count has doubled. Jacobi needed ~1000 iterations on the paper's channel
+// (12,000 unknowns), incomplete LU ~30.
+#include <Eigen/Sparse>
+#include <vector>
+
+#include "mitralsph/neighbors/neighbor_list.hpp"
+#include "mitralsph/particles/particle_set.hpp"
+
+namespace mitralsph {
+
+struct PressureInput {
+  Real rho0 = 1000;
+  Real dt = 0;
+  Real eta2 = 0;
+  Vec2 g = Vec2::Zero();                         // body force at this step
+  Real relaxation = 1;                           // weight of the density error (rho0 - rho)
+  const std::vector<Real>* drho = nullptr;       // Eq. 19 rate, per particle
+  const std::vector<Real>* dirichlet = nullptr;  // per real particle; NaN where not fixed
+  const std::vector<Vec2>* accel = nullptr;      // per real particle: boundary acceleration
+};
+
+struct PressureStats {
+  int iterations = 0;
+  double error = 0;  // relative residual
+  bool converged = false;
+  long unknowns = 0, nonzeros = 0;
+};
+
+class PressureSolver {
+ public:
+  PressureSolver();
+  void setTolerance(double tol) { tolerance_ = tol; }
+  // Assembles and solves; writes P into ps.p for real particles and their images.
+  // `same_layout`: the unknowns are the same particles in the same order as last time.
+  PressureStats solve(ParticleSet& ps, const NeighborList& nl, const PressureInput& in,
+                      bool same_layout);
+  std::size_t memoryBytes() const;
+
+ private:
+  void assemble(const ParticleSet& ps, const NeighborList& nl, const PressureInput& in);
+
+  double tolerance_ = 1e-8;
+  int fresh_iterations_ = 0;  // iterations right after the last factorisation
+  bool have_preconditioner_ = false;
+  Eigen::IncompleteLUT<double> ilu_;
+  int max_iterations_ = 2000;
+  std::vector<int> outer_;
+  std::vector<int> inner_;
+  std::vector<double> values_;
+  Eigen::VectorXd b_, x_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A_;
+  bool pinned_ = false;
+};
+
+}  // namespace mitralsph

@@ -1,0 +1,46 @@
+#pragma once
+// Counting-sort cell list (cells of the kernel's support) over all particles, real and image.
+#include <vector>
+
+#include "mitralsph/core/types.hpp"
+
+namespace mitralsph {
+
+class CellList {
+ public:
+  // Bins points[0, n) into square cells of side `cell`.
+  void build(const std::vector<Vec2>& points, Index n, Real cell);
+  // Calls f(j) for every point in the 3x3 cells around p (a superset of the support).
+  template <class F>
+  void forEachNear(const Vec2& p, F&& f) const {
+    const int cx = cellX(p.x()), cy = cellY(p.y());
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = cy + dy;
+      if (y < 0 || y >= ny_) continue;
+      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+      if (x0 > x1) continue;
+      const Index b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
+      for (Index k = b; k < e; ++k) f(sorted_[k]);
+    }
+  }
+  // Row-major cell index of a point, for ordering particles by cell.
+  int cellOf(const Vec2& p) const { return cellY(p.y()) * nx_ + cellX(p.x()); }
+  int cellCount() const { return nx_ * ny_; }
+
+ private:
+  int cellX(Real x) const { return clampi(static_cast<int>((x - lo_.x()) * inv_), nx_); }
+  int cellY(Real y) const { return clampi(static_cast<int>((y - lo_.y()) * inv_), ny_); }
+  static int clampi(int c, int n) { return c < 0 ? 0 : (c >= n ? n - 1 : c); }
+
+  Vec2 lo_ = Vec2::Zero();
+  Real inv_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<Index> start_;   // nx*ny + 1 offsets into sorted_
+  std::vector<Index> sorted_;  // point indices, grouped by cell
+  std::vector<int> cell_;      // scratch: cell of each point
+};
+
+// Permutation that orders points[0, n) by cell (stable), for memory locality.
+std::vector<Index> cellOrder(const std::vector<Vec2>& points, Index n, Real cell);
+
+}  // namespace mitralsph

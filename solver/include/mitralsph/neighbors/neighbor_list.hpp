@@ -1,0 +1,28 @@
+#pragma once
+// One neighbour list per step, shared by every operator, with pair quantities cached once:
+// r_ij = x_i - x_j, |r_ij|, W_ij and F_ij = (dW/dr)/r, so grad_i W_ij = F_ij r_ij (Eq. 15).
+#include <vector>
+
+#include "mitralsph/core/types.hpp"
+#include "mitralsph/kernels/kernel.hpp"
+#include "mitralsph/neighbors/cell_list.hpp"
+
+namespace mitralsph {
+
+struct NeighborList {
+  std::vector<Index> offset;  // n_query + 1
+  std::vector<Index> j;
+  std::vector<Vec2> rij;
+  std::vector<Real> r, W, F;
+
+  Index begin(Index i) const { return offset[i]; }
+  Index end(Index i) const { return offset[i + 1]; }
+  std::size_t pairs() const { return j.size(); }
+};
+
+// Lists, for each query point i in [0, n_query), every point j != i in [0, n_points) with
+// |x_i - x_j| < support. Deterministic order (by cell, then index).
+void buildNeighborList(const std::vector<Vec2>& x, Index n_query, Index n_points,
+                       const AnyKernel& kernel, CellList& cells, NeighborList& out);
+
+}  // namespace mitralsph

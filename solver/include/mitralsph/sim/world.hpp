@@ -1,0 +1,53 @@
+#pragma once
+// Everything that evolves in a run, plus the derived per-step structures (images, cells,
+// neighbour list) that are rebuilt from it in a fixed order at the start of every step.
+#include <vector>
+
+#include "mitralsph/boundaries/image_boundaries.hpp"
+#include "mitralsph/boundaries/open_boundary.hpp"
+#include "mitralsph/kernels/kernel.hpp"
+#include "mitralsph/neighbors/cell_list.hpp"
+#include "mitralsph/neighbors/neighbor_list.hpp"
+#include "mitralsph/particles/particle_set.hpp"
+#include "mitralsph/scene/scene.hpp"
+#include "mitralsph/sim/particle_builder.hpp"
+
+namespace mitralsph {
+
+// Memory per real particle of a run, measured on the paper's channel (tests/bench): particle
+// arrays, images, neighbour list with cached pair quantities, pressure matrix, scratch.
+inline constexpr double kBytesPerParticleEstimate = 2000;
+
+struct World {
+  World(const Scene& scene, BuiltScene built);
+
+  Scene scene;
+  Discretisation disc;
+  AnyKernel kernel;
+  ImageBoundaries images;
+  std::vector<OpenBoundary> open;
+
+  // Evolving state (checkpointed).
+  ParticleSet ps;
+  ParticleId next_id = 0;
+  Real t = 0;
+  long step = 0;
+
+  // Derived, rebuilt each step.
+  CellList cells;
+  NeighborList nl;
+  bool layout_unchanged = false;  // same real particles in the same order as last step
+  ParticleId layout_signature_ = -1;
+
+  Real eta2() const { return 0.01 * disc.h * disc.h; }  // Eq. 13: eta = 0.1 h
+  Real W0() const {
+    return std::visit([](const auto& k) { return k.W(0); }, kernel);
+  }
+  // Rebuilds images, the cell list and the neighbour list of the real particles. Particles
+  // are reordered by cell every kReorderInterval steps (they move less than a spacing per
+  // step, so locality decays slowly).
+  void rebuildNeighbourhood();
+  static constexpr long kReorderInterval = 20;
+};
+
+}  // namespace mitralsph

@@ -1,0 +1,133 @@
+#include "mitralsph/boundaries/open_boundary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace mitralsph {
+
+OpenBoundary::OpenBoundary(const Domain& domain, SideId side, const Lattice& lattice)
+    : side_(sideOf(domain, side)), frame_(sideFrame(domain, side)), lattice_(lattice) {
+  kind_ = side_.type == Side::Type::inlet ? Kind::inlet_buffer : Kind::outlet_buffer;
+  const auto ends = endSides(side);
+  wall_at_start_ = sideOf(domain, ends[0]).type == Side::Type::wall;
+  wall_at_end_ = sideOf(domain, ends[1]).type == Side::Type::wall;
+  rows_ = std::max(1, static_cast<int>(std::lround(frame_.length / lattice_.dt)));
+  phase_.assign(rows_, 0);
+  row_speed_.assign(rows_, 0);
+  prev_speed_.assign(rows_, 0);
+}
+
+std::vector<Real> OpenBoundary::state() const {
+  std::vector<Real> s(phase_);
+  s.insert(s.end(), row_speed_.begin(), row_speed_.end());
+  s.insert(s.end(), prev_speed_.begin(), prev_speed_.end());
+  return s;
+}
+
+void OpenBoundary::setState(const std::vector<Real>& s) {
+  if (s.size() != 3 * phase_.size())
+    throw std::runtime_error("checkpoint: open boundary state has the wrong size");
+  const auto r = static_cast<std::ptrdiff_t>(rows_);
+  phase_.assign(s.begin(), s.begin() + r);
+  row_speed_.assign(s.begin() + r, s.begin() + 2 * r);
+  prev_speed_.assign(s.begin() + 2 * r, s.end());
+}
+
+int OpenBoundary::rowOf(Real eta) const {
+  return std::clamp(static_cast<int>(std::floor(eta / lattice_.dt)), 0, rows_ - 1);
+}
+
+// Parabolic inlet: zero on a wall end, maximum on the centre line; a symmetry end is the
+// centre line of the full channel.
+Real OpenBoundary::profile(Real eta) const {
+  if (side_.profile == Side::Profile::uniform) return 1;
+  const Real s = std::clamp(eta / frame_.length, 0.0, 1.0);
+  if (wall_at_start_ && wall_at_end_) return 4 * s * (1 - s);
+  if (wall_at_start_) return s * (2 - s);
+  if (wall_at_end_) return 1 - s * s;
+  return 1;
+}
+
+Real OpenBoundary::inletSpeed(Real eta, Real t) const {
+  return side_.velocity.scalarAt(t) * profile(eta);
+}
+
+Vec2 OpenBoundary::acceleration(const Vec2& x, Real t) const {
+  if (!isInlet()) return Vec2::Zero();
+  const Real eps = 1e-6 * side_.velocity.period;
+  const Real dudt = (side_.velocity.scalarAt(t + eps) - side_.velocity.scalarAt(t - eps)) /
+                    (2 * eps) * profile(frame_.eta(x));
+  return dudt * frame_.n;
+}
+
+void OpenBoundary::seed(ParticleSet& ps, ParticleId& next_id) const {
+  for (int r = 0; r < rows_; ++r) {
+    const Real eta = (r + 0.5) * lattice_.dt;
+    for (int k = 0; k < lattice_.layers; ++k) {
+      const Real xi = -(k + 0.5) * lattice_.dn;
+      ps.add(kind_, frame_.point(xi, eta), Vec2::Zero(), lattice_.mass, lattice_.density,
+             next_id++);
+    }
+  }
+}
+
+void OpenBoundary::prepare(ParticleSet& ps, Real t) {
+  prev_speed_ = row_speed_;
+  if (isInlet()) {
+    for (int r = 0; r < rows_; ++r) row_speed_[r] = inletSpeed((r + 0.5) * lattice_.dt, t);
+  } else {
+    // Zero-gradient outlet: each row moves with the mean normal velocity of the fluid in a
+    // band of the buffer's depth inside the domain next to it.
+    sum_.assign(rows_, 0);
+    cnt_.assign(rows_, 0);
+    Real all = 0, n_all = 0;
+    for (Index i = 0; i < ps.n_real; ++i) {
+      if (ps.kind[i] != Kind::fluid) continue;
+      const Real xi = frame_.xi(ps.x[i]);
+      if (xi < 0 || xi >= depth()) continue;
+      const Real eta = frame_.eta(ps.x[i]);
+      if (eta < 0 || eta > frame_.length) continue;
+      const Real un = ps.v[i].dot(frame_.n);
+      const int r = rowOf(eta);
+      sum_[r] += un, cnt_[r] += 1, all += un, n_all += 1;
+    }
+    const Real mean = n_all > 0 ? all / n_all : 0;
+    for (int r = 0; r < rows_; ++r) row_speed_[r] = cnt_[r] > 0 ? sum_[r] / cnt_[r] : mean;
+  }
+  for (Index i = 0; i < ps.n_real; ++i)
+    if (ps.kind[i] == kind_) ps.v[i] = row_speed_[rowOf(frame_.eta(ps.x[i]))] * frame_.n;
+}
+
+void OpenBoundary::exchange(ParticleSet& ps, Real dt, std::vector<char>& remove,
+                            std::vector<Vec2>& spawned) {
+  const Real d = depth();
+  for (Index i = 0; i < ps.n_real; ++i) {
+    const Real xi = frame_.xi(ps.x[i]);
+    const Real eta = frame_.eta(ps.x[i]);
+    const bool along = eta >= 0 && eta <= frame_.length;
+    if (ps.kind[i] == Kind::fluid && along && xi < 0) {
+      ps.kind[i] = kind_;  // fluid leaving the domain through this side
+      ps.rho[i] = lattice_.density;
+    } else if (ps.kind[i] == kind_) {
+      if (xi >= 0) {
+        ps.kind[i] = Kind::fluid;  // buffer entering the domain
+      } else if (xi < -d) {
+        remove[i] = 1;  // left the strip's far edge
+      }
+    }
+  }
+  // The back of each row advances with the row; one spacing of advance makes room for one
+  // new particle at the far edge. Receding rows lose particles through the far edge instead.
+  for (int r = 0; r < rows_; ++r) {
+    phase_[r] += 0.5 * (prev_speed_[r] + row_speed_[r]) * dt;  // the rows moved by Eq. 27
+    while (phase_[r] >= lattice_.dn) {
+      phase_[r] -= lattice_.dn;
+      spawned.push_back(frame_.point(-d + 0.5 * lattice_.dn + phase_[r], (r + 0.5) * lattice_.dt));
+    }
+    while (phase_[r] < 0) phase_[r] += lattice_.dn;
+  }
+}
+
+}  // namespace mitralsph

@@ -1,0 +1,192 @@
+#include "mitralsph/linalg/pressure_solver.hpp"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mitralsph/operators/fluid_operators.hpp"
+
+namespace mitralsph {
+
+PressureSolver::PressureSolver() = default;
+
+void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
+                              const PressureInput& in) {
+  const Index n = ps.n_real;
+  // Each row has at most one entry per neighbour plus its diagonal.
+  outer_.assign(n + 1, 0);
+  for (Index i = 0; i < n; ++i) outer_[i + 1] = outer_[i] + (nl.end(i) - nl.begin(i)) + 1;
+  inner_.resize(outer_[n]);
+  values_.resize(outer_[n]);
+  b_.resize(n);
+  std::vector<int> row_len(n);
+
+  // Pin the lowest-id fluid particle when nothing else fixes the pressure level.
+  bool has_dirichlet = false;
+  Index pin = -1;
+  for (Index i = 0; i < n; ++i) {
+    if (!std::isnan((*in.dirichlet)[i])) has_dirichlet = true;
+    if (ps.kind[i] == Kind::fluid && (pin < 0 || ps.id[i] < ps.id[pin])) pin = i;
+  }
+  pinned_ = !has_dirichlet && pin >= 0;
+  const Real inv_dt2 = 1 / (in.rho0 * in.dt * in.dt);
+
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    int* col = &inner_[outer_[i]];
+    double* val = &values_[outer_[i]];
+    int len = 1;
+    col[0] = i;
+    val[0] = 0;
+    double rhs = 0;
+    const Real fixed = (*in.dirichlet)[i];
+    if (!std::isnan(fixed) || (pinned_ && i == pin)) {
+      val[0] = 1;
+      rhs = std::isnan(fixed) ? 0 : fixed;
+    } else if (ps.kind[i] == Kind::fluid) {
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        const Real r2 = nl.r[k] * nl.r[k];
+        const Real rs = ps.rho[i] + ps.rho[j];
+        const double kij = -8 * ps.m[j] * nl.F[k] * r2 / (rs * rs * (r2 + in.eta2));
+        val[0] += kij;
+        col[len] = ps.owner[j];
+        val[len++] = -kij;
+      }
+      // (rho0 - rho*) / (rho0 dt^2) with rho* = rho + dt Drho*/Dt (Eq. 19), the density
+      // error's share weighted by the relaxation (1: the paper's density-invariant source).
+      rhs = -(in.relaxation * (in.rho0 - ps.rho[i]) - in.dt * (*in.drho)[i]) * inv_dt2;
+    } else {
+      // Extrapolation row (walls, inlet buffer).
+      const Vec2 ga = in.g - (*in.accel)[i];
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        if (!isFluidPhase(ps.kind[j]) || ps.owner[j] == i) continue;
+        val[0] += nl.W[k];
+        col[len] = ps.owner[j];
+        val[len++] = -nl.W[k];
+        rhs += ps.rho[j] * ga.dot(nl.rij[k]) * nl.W[k];
+      }
+      if (len == 1) val[0] = 1, rhs = 0;  // no fluid in reach: pressure unused
+    }
+    // Merge duplicate columns (a neighbour and its image, or an image of i itself).
+    std::vector<std::pair<int, double>> e(len);
+    for (int q = 0; q < len; ++q) e[q] = {col[q], val[q]};
+    std::sort(e.begin() + 1, e.end());
+    int w = 1;
+    for (int q = 1; q < len; ++q) {
+      if (e[q].first == i) {
+        e[0].second += e[q].second;
+      } else if (w > 1 && e[w - 1].first == e[q].first) {
+        e[w - 1].second += e[q].second;
+      } else {
+        e[w++] = e[q];
+      }
+    }
+    std::sort(e.begin(), e.begin() + w);
+    for (int q = 0; q < w; ++q) col[q] = e[q].first, val[q] = e[q].second;
+    row_len[i] = w;
+    b_[i] = rhs;
+  }
+  // Compact rows into CSR.
+  int nnz = 0;
+  for (Index i = 0; i < n; ++i) {
+    const int start = outer_[i];
+    for (int q = 0; q < row_len[i]; ++q) {
+      inner_[nnz + q] = inner_[start + q];
+      values_[nnz + q] = values_[start + q];
+    }
+    outer_[i] = nnz;
+    nnz += row_len[i];
+  }
+  outer_[n] = nnz;
+  A_ = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
+      n, n, nnz, outer_.data(), inner_.data(), values_.data());
+}
+
+namespace {
+
+// A preconditioner for Eigen's BiCGSTAB that applies an incomplete LU factorised elsewhere,
+// so one factorisation can serve the matrices of several steps.
+class SharedIlu {
+ public:
+  SharedIlu() = default;
+  void use(const Eigen::IncompleteLUT<double>* ilu) { ilu_ = ilu; }
+  template <class M>
+  SharedIlu& analyzePattern(const M&) {
+    return *this;
+  }
+  template <class M>
+  SharedIlu& factorize(const M&) {
+    return *this;
+  }
+  template <class M>
+  SharedIlu& compute(const M&) {
+    return *this;
+  }
+  template <class R>
+  Eigen::VectorXd solve(const R& b) const {
+    return ilu_->solve(b);
+  }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+
+ private:
+  const Eigen::IncompleteLUT<double>* ilu_ = nullptr;
+};
+
+}  // namespace
+
+PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
+                                    const PressureInput& in, bool same_layout) {
+  assemble(ps, nl, in);
+  const Index n = ps.n_real;
+  x_.resize(n);
+  for (Index i = 0; i < n; ++i) x_[i] = ps.p[i];  // warm start
+  Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>, SharedIlu> solver;
+  solver.setTolerance(tolerance_);
+  solver.setMaxIterations(max_iterations_);
+  solver.preconditioner().use(&ilu_);
+  auto factorise = [&] {
+    ilu_.setDroptol(1e-4);
+    ilu_.setFillfactor(4);
+    ilu_.compute(A_);
+    have_preconditioner_ = true;
+  };
+  const bool fresh = !have_preconditioner_ || !same_layout;
+  if (fresh) factorise();
+  solver.compute(A_);
+  Eigen::VectorXd xs = solver.solveWithGuess(b_, x_);
+  if (!fresh && (solver.info() != Eigen::Success ||
+                 solver.iterations() > 2 * std::max(fresh_iterations_, 5))) {
+    factorise();
+    xs = solver.solveWithGuess(b_, x_);
+  }
+  if (fresh || solver.iterations() < fresh_iterations_)
+    fresh_iterations_ = static_cast<int>(solver.iterations());
+  PressureStats st;
+  st.iterations = static_cast<int>(solver.iterations());
+  st.error = solver.error();
+  st.converged = solver.info() == Eigen::Success && xs.allFinite();
+  st.unknowns = n;
+  st.nonzeros = A_.nonZeros();
+  if (!st.converged) return st;
+  if (pinned_) {
+    double mean = 0;
+    long cnt = 0;
+    for (Index i = 0; i < n; ++i)
+      if (ps.kind[i] == Kind::fluid) mean += xs[i], ++cnt;
+    if (cnt > 0) xs.array() -= mean / cnt;
+  }
+  for (Index i = 0; i < n; ++i) ps.p[i] = xs[i];
+  ps.syncImages(ps.p);
+  return st;
+}
+
+std::size_t PressureSolver::memoryBytes() const {
+  return outer_.capacity() * sizeof(int) + inner_.capacity() * sizeof(int) +
+         values_.capacity() * sizeof(double) + A_.nonZeros() * (sizeof(double) + sizeof(int)) +
+         3 * sizeof(double) * b_.size();
+}
+
+}  // namespace mitralsph

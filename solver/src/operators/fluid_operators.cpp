@@ -1,0 +1,112 @@
+#include "mitralsph/operators/fluid_operators.hpp"
+
+#include "mitralsph/boundaries/morris_wall.hpp"
+
+namespace mitralsph {
+
+void computeDensity(const ParticleSet& ps, const NeighborList& nl, Real W0, Real rho0,
+                    std::vector<Real>& rho) {
+  rho.resize(ps.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] != Kind::fluid) {
+      rho[i] = rho0;
+      continue;
+    }
+    Real s = ps.m[i] * W0;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) s += ps.m[nl.j[k]] * nl.W[k];
+    rho[i] = s;
+  }
+  ps.syncImages(rho);
+}
+
+void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
+                                const ViscousParams& vp, std::vector<Vec2>& acc) {
+  const Real mu = vp.mu, eta2 = vp.eta2, da_min = vp.da_min;
+  acc.resize(ps.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < ps.n_real; ++i) {
+    Vec2 a = Vec2::Zero();
+    if (ps.kind[i] == Kind::fluid) {
+      const Vec2 ui = ps.v[i];
+      const Real rhoi = ps.rho[i];
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        Vec2 du;
+        if (ps.kind[j] == Kind::wall) {
+          const Real da =
+              morrisFluidDistance(ps.x[i], ps.x[j], ps.wall_normal[j], ps.wall_depth[j]);
+          du = morrisVelocityDifference(ui, ps.wall_velocity[j], da, ps.wall_depth[j], da_min);
+        } else {
+          du = ui - ps.v[j];
+        }
+        const Real r2 = nl.r[k] * nl.r[k];
+        const Real rs = rhoi + ps.rho[j];
+        // r_ab . grad W_ab = F_ab |r_ab|^2
+        a += (4 * ps.m[j] * 2 * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * du;
+      }
+    }
+    acc[i] = a;
+  }
+}
+
+void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std::vector<Vec2>& u,
+                        std::vector<Real>& drho) {
+  drho.resize(ps.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < ps.n_real; ++i) {
+    Real s = 0;
+    if (ps.kind[i] == Kind::fluid) {
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        s += ps.m[j] / ps.rho[j] * nl.F[k] * (u[i] - u[j]).dot(nl.rij[k]);
+      }
+      s *= ps.rho[i];
+    }
+    drho[i] = s;
+  }
+}
+
+void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
+                                 Method::PressureGradient form, std::vector<Vec2>& acc) {
+  const bool difference = form == Method::PressureGradient::difference;
+  acc.resize(ps.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < ps.n_real; ++i) {
+    Vec2 a = Vec2::Zero();
+    if (ps.kind[i] == Kind::fluid && difference) {
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        a -= (ps.m[j] / ps.rho[j] * (ps.p[j] - ps.p[i]) * nl.F[k] / ps.rho[i]) * nl.rij[k];
+      }
+    } else if (ps.kind[i] == Kind::fluid) {
+      const Real pi = ps.p[i] / (ps.rho[i] * ps.rho[i]);
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        a -= (ps.m[j] * (pi + ps.p[j] / (ps.rho[j] * ps.rho[j])) * nl.F[k]) * nl.rij[k];
+      }
+    }
+    acc[i] = a;
+  }
+}
+
+void computeXsphVelocity(const ParticleSet& ps, const NeighborList& nl, Real eps,
+                         std::vector<Vec2>& out) {
+  out.resize(ps.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < ps.n_real; ++i) {
+    Vec2 u = ps.v[i];
+    if (ps.kind[i] == Kind::fluid && eps > 0) {
+      Vec2 s = Vec2::Zero();
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        if (!isFluidPhase(ps.kind[j])) continue;
+        s += (2 * ps.m[j] / (ps.rho[i] + ps.rho[j]) * nl.W[k]) * (ps.v[j] - ps.v[i]);
+      }
+      u += eps * s;
+    }
+    out[i] = u;
+  }
+}
+
+}  // namespace mitralsph

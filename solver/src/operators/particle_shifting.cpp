@@ -1,0 +1,28 @@
+#include "mitralsph/operators/particle_shifting.hpp"
+
+namespace mitralsph {
+
+void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
+                                 const ShiftingParams& sp, std::vector<Vec2>& dr) {
+  dr.resize(ps.n_real);
+  constexpr Real R = 0.2;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < ps.n_real; ++i) {
+    Vec2 d = Vec2::Zero();
+    if (ps.kind[i] == Kind::fluid && sp.A > 0) {
+      Vec2 gradC = Vec2::Zero();
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        const Real f = nl.W[k] / sp.W_dx;
+        const Real f2 = f * f;
+        gradC += (ps.m[j] / ps.rho[j] * (1 + R * f2 * f2) * nl.F[k]) * nl.rij[k];
+      }
+      d = -(sp.A * sp.h * ps.v[i].norm() * sp.dt) * gradC;
+      const Real len = d.norm();
+      if (len > sp.max_shift) d *= sp.max_shift / len;
+    }
+    dr[i] = d;
+  }
+}
+
+}  // namespace mitralsph

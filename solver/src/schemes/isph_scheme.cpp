@@ -1,0 +1,117 @@
+#include "mitralsph/schemes/isph_scheme.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "mitralsph/operators/body_force.hpp"
+#include "mitralsph/operators/fluid_operators.hpp"
+#include "mitralsph/operators/particle_shifting.hpp"
+
+namespace mitralsph {
+
+IsphScheme::IsphScheme(const World& w)
+    : mu_(w.scene.fluid ? w.scene.fluid->viscosity : 0), rho0_(w.disc.rho0) {}
+
+StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
+  ParticleSet& ps = w.ps;
+  StepReport report;
+  const Vec2 g = w.scene.body_force.at(w.t);
+
+  // 0. Neighbourhood at x_t, summation density (Eq. 9). Buffer velocities are those at t,
+  //    set at the end of the previous step.
+  if (w.step == 0)
+    for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t);
+  w.rebuildNeighbourhood();
+  const NeighborList& nl = w.nl;
+  computeDensity(ps, nl, w.W0(), rho0_, ps.rho);
+  const Index n = ps.n_real;
+
+  // 1. Predictor (Eqs. 14, 17): u* = u_t + dt (T_f + g) for the fluid; boundaries keep
+  //    their prescribed velocity.
+  const ViscousParams vp{mu_, w.eta2(), 0.5 * std::min(w.disc.dx, w.disc.dy)};
+  computeViscousAcceleration(ps, nl, vp, visc_);
+  u_old_.assign(ps.v.begin(), ps.v.begin() + n);
+  u_star_.resize(ps.size());
+  for (Index i = 0; i < n; ++i)
+    u_star_[i] = ps.kind[i] == Kind::fluid ? ps.v[i] + dt * (visc_[i] + g) : ps.v[i];
+  ps.syncImages(u_star_);
+
+  // 2. Intermediate density from continuity (Eq. 19).
+  computeDensityRate(ps, nl, u_star_, drho_);
+
+  // 3. Pressure Poisson equation (Eqs. 13, 22), boundary rows from the boundaries.
+  dirichlet_.assign(n, std::numeric_limits<Real>::quiet_NaN());
+  accel_.assign(n, Vec2::Zero());
+  for (const OpenBoundary& ob : w.open)
+    for (Index i = 0; i < n; ++i) {
+      if (ps.kind[i] != ob.kind() || ob.frame().xi(ps.x[i]) >= 0) continue;
+      if (ob.isInlet())
+        accel_[i] = ob.acceleration(ps.x[i], w.t);
+      else
+        dirichlet_[i] = ob.outletPressure();
+    }
+  PressureInput in;
+  in.rho0 = rho0_;
+  in.dt = dt;
+  in.eta2 = w.eta2();
+  in.g = g;
+  in.relaxation = w.scene.method.density_relaxation;
+  in.drho = &drho_;
+  in.dirichlet = &dirichlet_;
+  in.accel = &accel_;
+  report.pressure = pressure_.solve(ps, nl, in, w.layout_unchanged);
+  if (!report.pressure.converged) return report;
+
+  // 4. Projection (Eqs. 24, 25): u_{t+dt} = u* - dt grad(P) / rho.
+  std::swap(ps.v, u_star_);  // the pressure gradient acts on u*
+  computePressureAcceleration(ps, nl, w.scene.method.pressure_gradient, dp_);
+  for (Index i = 0; i < n; ++i)
+    if (ps.kind[i] == Kind::fluid) ps.v[i] += dt * dp_[i];
+  ps.syncImages(ps.v);
+  if (want_forces)
+    report.body_forces = fluidForceOnBodies(ps, nl, vp, static_cast<int>(w.scene.bodies.size()));
+
+  // 5. XSPH (Eq. 26) and the central-difference position update (Eq. 27). Buffers take
+  //    their velocity at t + dt (prescribed, or extrapolated from the corrected fluid) and
+  //    move by the same rule, so the interface neither opens nor compresses.
+  computeXsphVelocity(ps, nl, w.scene.method.xsph_epsilon, u_xsph_);
+  for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t + dt);
+  ShiftingParams sh;
+  sh.A = w.scene.method.shifting;
+  sh.h = w.disc.h;
+  sh.dt = dt;
+  sh.W_dx = std::visit([&](const auto& k) { return k.W(w.disc.dx); }, w.kernel);
+  sh.max_shift = 0.2 * std::min(w.disc.dx, w.disc.dy);
+  computeShiftingDisplacement(ps, nl, sh, shift_);
+  for (Index i = 0; i < n; ++i) {
+    if (ps.kind[i] == Kind::fluid)
+      ps.x[i] += 0.5 * dt * (u_xsph_[i] + u_old_[i]) + shift_[i];
+    else if (ps.kind[i] == Kind::inlet_buffer || ps.kind[i] == Kind::outlet_buffer)
+      ps.x[i] += 0.5 * dt * (ps.v[i] + u_old_[i]);
+  }
+  ps.dropImages();
+
+  // 6. Boundaries after the move: periodic wrap, symmetry reflection, buffer exchange.
+  w.images.wrapReal(ps);
+  remove_.assign(ps.n_real, 0);
+  for (OpenBoundary& ob : w.open) {
+    spawned_.clear();
+    ob.exchange(ps, dt, remove_, spawned_);
+    for (const Vec2& x : spawned_) {
+      ps.add(ob.kind(), x, Vec2::Zero(), w.disc.mass, rho0_, w.next_id++);
+      remove_.push_back(0);
+    }
+  }
+  if (std::find(remove_.begin(), remove_.end(), 1) != remove_.end()) ps.removeReal(remove_);
+  w.t += dt;
+  ++w.step;
+  return report;
+}
+
+std::size_t IsphScheme::scratchBytes() const {
+  const auto v2 = [](const std::vector<Vec2>& v) { return v.capacity() * sizeof(Vec2); };
+  return v2(visc_) + v2(u_star_) + v2(u_old_) + v2(dp_) + v2(u_xsph_) + v2(accel_) +
+         (drho_.capacity() + dirichlet_.capacity()) * sizeof(Real) + pressure_.memoryBytes();
+}
+
+}  // namespace mitralsph

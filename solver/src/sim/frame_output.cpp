@@ -1,0 +1,36 @@
+#include "mitralsph/sim/frame_output.hpp"
+
+namespace mitralsph {
+
+std::map<std::string, int> kindCodes() {
+  std::map<std::string, int> k;
+  for (int c = 0; c < kKindCount; ++c) k[std::string(kindName(static_cast<Kind>(c)))] = c;
+  return k;
+}
+
+void writeFrame(ResultWriter& out, const World& w, const std::vector<Vec2>& body_forces) {
+  const ParticleSet& ps = w.ps;
+  const Index n = ps.n_real;
+  std::vector<Real> x(2 * n), v(2 * n);
+  std::vector<std::int32_t> kind(n);
+  for (Index i = 0; i < n; ++i) {
+    x[2 * i] = ps.x[i].x(), x[2 * i + 1] = ps.x[i].y();
+    v[2 * i] = ps.v[i].x(), v[2 * i + 1] = ps.v[i].y();
+    kind[i] = static_cast<std::int32_t>(ps.kind[i]);
+  }
+  FrameData f;
+  f.time = w.t;
+  f.step = w.step;
+  f.position = x;
+  f.velocity = v;
+  f.pressure = std::span<const Real>(ps.p.data(), n);
+  f.density = std::span<const Real>(ps.rho.data(), n);
+  f.kind = kind;
+  f.id = std::span<const std::int64_t>(ps.id.data(), n);
+  out.writeFrame(f);
+  for (std::size_t b = 0; b < w.scene.bodies.size(); ++b)
+    out.appendBodySample(w.scene.bodies[b].name,
+                         {w.t, b < body_forces.size() ? body_forces[b] : Vec2::Zero()});
+}
+
+}  // namespace mitralsph

@@ -1,0 +1,135 @@
+#include "mitralsph/sim/particle_builder.hpp"
+
+#include <cmath>
+
+#include "mitralsph/boundaries/side_frame.hpp"
+
+namespace mitralsph {
+
+namespace {
+
+int layersOf(const Side& s) {
+  switch (s.type) {
+    case Side::Type::wall:
+      return kWallLayers;
+    case Side::Type::inlet:
+    case Side::Type::outlet:
+      return kBufferLayers;
+    default:
+      return 0;
+  }
+}
+
+// Sum over a full lattice of W(|r|) dx dy: the kernel's discrete normalisation. Scaling the
+// mass by it makes the summation density of a lattice exactly rho0, so the pressure equation's
+// source vanishes at rest.
+Real latticeSum(const AnyKernel& kernel, Real dx, Real dy) {
+  return std::visit(
+      [&](const auto& k) {
+        const int n = static_cast<int>(std::ceil(k.support() / std::min(dx, dy))) + 1;
+        Real s = 0;
+        for (int i = -n; i <= n; ++i)
+          for (int j = -n; j <= n; ++j) s += k.W(std::hypot(i * dx, j * dy));
+        return s * dx * dy;
+      },
+      kernel);
+}
+
+}  // namespace
+
+Discretisation discretise(const Scene& scene) {
+  Discretisation d;
+  const Real dx = scene.resolution.dx;
+  d.dx = scene.domain.length / std::max(1L, std::lround(scene.domain.length / dx));
+  d.dy = scene.domain.height / std::max(1L, std::lround(scene.domain.height / dx));
+  d.h = kHOverDx * std::max(d.dx, d.dy);
+  d.rho0 = scene.fluid ? scene.fluid->density : 1000.0;
+  d.lattice_sum = latticeSum(makeKernel(scene.method.kernel, d.h), d.dx, d.dy);
+  d.mass = d.rho0 * d.dx * d.dy / d.lattice_sum;
+  return d;
+}
+
+BuiltScene buildParticles(const Scene& scene) {
+  BuiltScene out;
+  out.disc = discretise(scene);
+  const Discretisation& D = out.disc;
+  const Domain& dom = scene.domain;
+  const int nx = static_cast<int>(std::lround(dom.length / D.dx));
+  const int ny = static_cast<int>(std::lround(dom.height / D.dy));
+  const int el = layersOf(dom.left), er = layersOf(dom.right);
+  const int eb = layersOf(dom.bottom), et = layersOf(dom.top);
+  ParticleSet& ps = out.particles;
+  ps.reserve(static_cast<std::size_t>(nx + el + er) * (ny + eb + et));
+
+  auto wallParticle = [&](const Vec2& x, const Vec2& normal, Real depth, const Vec2& uw, int body) {
+    const Index i = ps.add(Kind::wall, x, Vec2::Zero(), D.mass, D.rho0, out.next_id++);
+    ps.wall_normal[i] = normal;
+    ps.wall_depth[i] = depth;
+    ps.wall_velocity[i] = uw;
+    ps.body[i] = static_cast<std::int16_t>(body);
+  };
+
+  for (int j = -eb; j < ny + et; ++j) {
+    for (int i = -el; i < nx + er; ++i) {
+      const Vec2 x((i + 0.5) * D.dx, (j + 0.5) * D.dy);
+      const bool outX = i < 0 || i >= nx, outY = j < 0 || j >= ny;
+      const SideId sx = i < 0 ? SideId::left : SideId::right;
+      const SideId sy = j < 0 ? SideId::bottom : SideId::top;
+      if (outX && outY) {
+        // Corner: wall when either adjacent side is a wall (e.g. the bottom wall runs under
+        // an inlet's buffer). With two walls the normal points to the corner.
+        const bool wx = sideOf(dom, sx).type == Side::Type::wall;
+        const bool wy = sideOf(dom, sy).type == Side::Type::wall;
+        if (!wx && !wy) continue;
+        const SideFrame fx = sideFrame(dom, sx), fy = sideFrame(dom, sy);
+        if (wx && wy) {
+          const Vec2 corner(sx == SideId::left ? 0 : dom.length,
+                            sy == SideId::bottom ? 0 : dom.height);
+          const Vec2 d = corner - x;
+          wallParticle(x, d.normalized(), d.norm(), Vec2::Zero(), -1);
+        } else if (wy) {
+          wallParticle(x, fy.n, -fy.xi(x), wallVelocityVector(dom, sy), -1);
+        } else {
+          wallParticle(x, fx.n, -fx.xi(x), wallVelocityVector(dom, sx), -1);
+        }
+        continue;
+      }
+      if (outX || outY) {
+        const SideId s = outX ? sx : sy;
+        if (sideOf(dom, s).type == Side::Type::wall) {
+          const SideFrame f = sideFrame(dom, s);
+          wallParticle(x, f.n, -f.xi(x), wallVelocityVector(dom, s), -1);
+        }
+        continue;  // buffers are seeded by their open boundary
+      }
+      // Inside the channel: a wall body's particle (its outer layers only) or fluid.
+      int in_body = -1;
+      for (std::size_t b = 0; b < scene.bodies.size(); ++b)
+        if (scene.bodies[b].kind == Body::Kind::wall && scene.bodies[b].shape.contains(x))
+          in_body = static_cast<int>(b);
+      if (in_body >= 0) {
+        const Shape& s = scene.bodies[in_body].shape;
+        const Real depth = -s.signedDistance(x);
+        if (depth < kWallLayers * std::max(D.dx, D.dy))
+          wallParticle(x, s.outwardNormal(x), depth, Vec2::Zero(), in_body);
+        continue;
+      }
+      if (scene.fluid) ps.add(Kind::fluid, x, Vec2::Zero(), D.mass, D.rho0, out.next_id++);
+    }
+  }
+
+  if (scene.fluid) {
+    for (SideId s : kAllSides) {
+      const Side::Type t = sideOf(dom, s).type;
+      if (t != Side::Type::inlet && t != Side::Type::outlet) continue;
+      const bool vertical = s == SideId::left || s == SideId::right;
+      OpenBoundary::Lattice lat{vertical ? D.dx : D.dy, vertical ? D.dy : D.dx, kBufferLayers,
+                                D.mass, D.rho0};
+      out.open.emplace_back(dom, s, lat);
+      out.open.back().seed(ps, out.next_id);
+    }
+  }
+  return out;
+}
+
+}  // namespace mitralsph

@@ -1,0 +1,205 @@
+#include "mitralsph/sim/simulation.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "mitralsph/io/checkpoint_file.hpp"
+#include "mitralsph/scene/scene_json.hpp"
+#include "mitralsph/sim/frame_output.hpp"
+#include "mitralsph/sim/stability_checks.hpp"
+#include "mitralsph/sim/time_step.hpp"
+#include "mitralsph/sim/world_checkpoint.hpp"
+#include "simulation_state.hpp"
+
+namespace mitralsph {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void refuseUnsupported(const Scene& scene) {
+  std::vector<SceneProblem> problems;
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
+    if (scene.bodies[b].kind == Body::Kind::elastic)
+      problems.push_back({"/bodies/" + std::to_string(b) + "/kind", "not_supported",
+                          "elastic bodies are not supported by this solver version yet (the "
+                          "leaflet model is in development); use \"kind\": \"wall\" or remove "
+                          "the body with \"bodies\": []"});
+  if (!scene.fluid)
+    problems.push_back({"/fluid", "not_supported",
+                        "solid-only scenes need elastic bodies, which this solver version does "
+                        "not support yet"});
+  if (!problems.empty()) throw SceneError(std::move(problems));
+}
+
+Real frameTime(const Scene& s, int k) {
+  return std::min(s.time.end, k * s.time.output_interval);
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, RunOptions options)
+    : options_(std::move(options)), scene_(scene) {
+  refuseUnsupported(scene);
+  state_ = std::make_unique<SimulationState>(scene, buildParticles(scene));
+}
+
+Simulation::~Simulation() = default;
+
+std::unique_ptr<Simulation> Simulation::resume(const Scene& scene, RunOptions options) {
+  auto sim = std::make_unique<Simulation>(scene, options);
+  const CheckpointData cp = readCheckpointFile(options.checkpoint);
+  restoreWorld(sim->state_->world, cp);
+  sim->state_->next_frame = cp.meta.at("next_frame").get<int>();
+  sim->state_->dt0 = cp.meta.at("dt0").get<Real>();
+  sim->state_->writer =
+      ResultWriter::reopen(options.output, sim->state_->next_frame, sim->state_->world.t);
+  return sim;
+}
+
+void Simulation::writeCheckpoint(const std::filesystem::path& path) const {
+  CheckpointData cp = snapshotWorld(state_->world);
+  cp.meta["next_frame"] = state_->next_frame;
+  cp.meta["dt0"] = state_->dt0;
+  writeCheckpointFile(path, cp);
+}
+
+Real Simulation::time() const {
+  return state_->world.t;
+}
+long Simulation::step() const {
+  return state_->world.step;
+}
+long Simulation::particleCount() const {
+  return state_->world.ps.n_real;
+}
+
+RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObserver& observer) {
+  if (options_.threads > 0) omp_set_num_threads(options_.threads);
+  SimulationState& S = *state_;
+  World& w = S.world;
+  const Scene& scene = w.scene;
+  if (!S.writer && !options_.output.empty())
+    S.writer = std::make_unique<ResultWriter>(options_.output, scene.source, kindCodes());
+  if (S.dt0 == 0) S.dt0 = stableTimeStep(w).dt;
+  const StabilityLimits lim = stabilityLimits(w, S.dt0);
+
+  RunSummary sum;
+  const auto start = Clock::now();
+  auto last_progress = start, last_checkpoint = start;
+  const long start_step = w.step;
+  long particle_steps = 0;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto progress = [&](bool force) {
+    const auto now = Clock::now();
+    if (!force && now - last_progress < std::chrono::milliseconds(250)) return;
+    last_progress = now;
+    Progress p;
+    p.sim_time = w.t;
+    p.end_time = scene.time.end;
+    p.fraction = std::clamp(w.t / scene.time.end, 0.0, 1.0);
+    p.step = w.step;
+    const double el = elapsed();
+    p.steps_per_s = el > 0 ? (w.step - start_step) / el : 0;
+    const double rate = el > 0 && w.t > 0 ? (w.t - 0) / el : 0;
+    p.eta_s = rate > 0 ? (scene.time.end - w.t) / rate : 0;
+    p.particles = w.ps.n_real;
+    observer.onProgress(p);
+  };
+  auto emitFrame = [&](const std::vector<Vec2>& forces) {
+    if (S.writer) {
+      writeFrame(*S.writer, w, forces);
+    }
+    observer.onFrame({S.next_frame, w.t, w.step});
+    ++S.next_frame;
+  };
+  auto finish = [&](RunSummary::Outcome o) {
+    sum.outcome = o;
+    sum.steps = w.step;
+    sum.sim_time = w.t;
+    sum.wall_s = elapsed();
+    sum.particles = w.ps.n_real;
+    sum.particle_steps_per_s = sum.wall_s > 0 ? particle_steps / sum.wall_s : 0;
+    if (S.writer) S.writer->flush();
+    progress(true);
+    return sum;
+  };
+
+  if (S.next_frame == 0) {
+    // Frame 0: the initial state, with density and forces from a neighbourhood at t = 0.
+    w.rebuildNeighbourhood();
+    w.ps.dropImages();
+    emitFrame(std::vector<Vec2>(scene.bodies.size(), Vec2::Zero()));
+  }
+  const Real eps_t = 1e-9 * scene.time.output_interval;
+  while (w.t < scene.time.end - eps_t) {
+    if (stop.stop_requested()) {
+      if (!options_.checkpoint.empty()) {
+        writeCheckpoint(options_.checkpoint);
+        observer.onCheckpoint(options_.checkpoint);
+      }
+      return finish(RunSummary::Outcome::cancelled);
+    }
+    if (limits.wall_time_s > 0 && elapsed() > limits.wall_time_s)
+      return finish(RunSummary::Outcome::wall_time_exceeded);
+
+    TimeStepLimits tl = stableTimeStep(w);
+    const Real t_out = frameTime(scene, S.next_frame);
+    bool at_output = false;
+    Real dt = tl.dt;
+    if (w.t + dt >= t_out - eps_t) dt = t_out - w.t, at_output = true;
+    const long n_before = w.ps.n_real;
+    StepReport rep = S.scheme.step(w, dt, at_output);
+    particle_steps += n_before;
+    std::optional<Diagnosis> diag;
+    if (!rep.pressure.converged) {
+      Diagnosis d;
+      d.reason = "pressure_solver_failed";
+      d.limit = "BiCGSTAB relative residual <= 1e-8 within 2000 iterations";
+      d.message = "the pressure equation did not converge (residual " +
+                  std::to_string(rep.pressure.error) + " after " +
+                  std::to_string(rep.pressure.iterations) + " iterations)";
+      d.step = w.step;
+      d.time = w.t;
+      diag = d;
+    } else {
+      diag = checkStability(w, tl.dt, lim);
+    }
+    if (diag) {
+      if (S.writer) S.writer->writeDiagnosis(*diag);
+      sum.diagnosis = diag;
+      return finish(RunSummary::Outcome::diverged);
+    }
+    if (at_output) {
+      w.t = t_out;  // land exactly on the output time
+      emitFrame(rep.body_forces);
+    }
+    progress(false);
+    if (!options_.checkpoint.empty() &&
+        Clock::now() - last_checkpoint >
+            std::chrono::duration<double>(options_.checkpoint_interval_s)) {
+      writeCheckpoint(options_.checkpoint);
+      observer.onCheckpoint(options_.checkpoint);
+      last_checkpoint = Clock::now();
+    }
+  }
+  return finish(RunSummary::Outcome::finished);
+}
+
+SceneEstimate estimateScene(const Scene& scene) {
+  BuiltScene b = buildParticles(scene);
+  SceneEstimate e;
+  e.particles = b.particles.n_real;
+  for (Index i = 0; i < b.particles.n_real; ++i)
+    if (b.particles.kind[i] == Kind::fluid) ++e.fluid_particles;
+  e.h = b.disc.h;
+  World w(scene, std::move(b));
+  e.dt_estimate = stableTimeStep(w).dt;
+  e.steps_estimate = static_cast<long>(std::ceil(scene.time.end / e.dt_estimate));
+  e.memory_bytes = static_cast<double>(e.particles) * kBytesPerParticleEstimate + 16e6;
+  return e;
+}
+
+}  // namespace mitralsph

@@ -1,0 +1,86 @@
+#include "mitralsph/sim/world_checkpoint.hpp"
+
+#include <stdexcept>
+
+namespace mitralsph {
+
+namespace {
+
+constexpr int kCheckpointVersion = 1;
+
+void putVec(CheckpointData& cp, const std::string& name, const std::vector<Vec2>& v, Index n) {
+  auto& out = cp.reals[name];
+  out.resize(2 * n);
+  for (Index i = 0; i < n; ++i) out[2 * i] = v[i].x(), out[2 * i + 1] = v[i].y();
+}
+
+void getVec(const CheckpointData& cp, const std::string& name, std::vector<Vec2>& v, Index n) {
+  const auto& in = cp.reals.at(name);
+  if (in.size() != static_cast<std::size_t>(2 * n))
+    throw std::runtime_error("checkpoint: array '" + name + "' has the wrong size");
+  v.resize(n);
+  for (Index i = 0; i < n; ++i) v[i] = Vec2(in[2 * i], in[2 * i + 1]);
+}
+
+}  // namespace
+
+CheckpointData snapshotWorld(const World& w) {
+  const ParticleSet& ps = w.ps;
+  const Index n = ps.n_real;
+  CheckpointData cp;
+  cp.meta["version"] = kCheckpointVersion;
+  cp.meta["t"] = w.t;
+  cp.meta["step"] = w.step;
+  cp.meta["next_id"] = w.next_id;
+  cp.meta["particles"] = n;
+  putVec(cp, "x", ps.x, n);
+  putVec(cp, "v", ps.v, n);
+  putVec(cp, "wall_normal", ps.wall_normal, n);
+  putVec(cp, "wall_velocity", ps.wall_velocity, n);
+  cp.reals["rho"].assign(ps.rho.begin(), ps.rho.begin() + n);
+  cp.reals["p"].assign(ps.p.begin(), ps.p.begin() + n);  // the pressure solver's warm start
+  cp.reals["m"].assign(ps.m.begin(), ps.m.begin() + n);
+  cp.reals["wall_depth"].assign(ps.wall_depth.begin(), ps.wall_depth.begin() + n);
+  auto& kind = cp.ints["kind"];
+  auto& body = cp.ints["body"];
+  for (Index i = 0; i < n; ++i) kind.push_back(static_cast<std::int64_t>(ps.kind[i]));
+  for (Index i = 0; i < n; ++i) body.push_back(ps.body[i]);
+  cp.ints["id"].assign(ps.id.begin(), ps.id.begin() + n);
+  for (std::size_t b = 0; b < w.open.size(); ++b)
+    cp.reals["open_boundary_" + std::to_string(b)] = w.open[b].state();
+  return cp;
+}
+
+void restoreWorld(World& w, const CheckpointData& cp) {
+  if (cp.meta.value("version", 0) != kCheckpointVersion)
+    throw std::runtime_error("checkpoint: unsupported version");
+  ParticleSet& ps = w.ps;
+  const Index n = cp.meta.at("particles").get<Index>();
+  ps.dropImages();
+  ps.n_real = n;
+  getVec(cp, "x", ps.x, n);
+  getVec(cp, "v", ps.v, n);
+  getVec(cp, "wall_normal", ps.wall_normal, n);
+  getVec(cp, "wall_velocity", ps.wall_velocity, n);
+  ps.rho = cp.reals.at("rho");
+  ps.p = cp.reals.at("p");
+  ps.m = cp.reals.at("m");
+  ps.wall_depth = cp.reals.at("wall_depth");
+  ps.id = cp.ints.at("id");
+  ps.kind.resize(n);
+  ps.body.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    ps.kind[i] = static_cast<Kind>(cp.ints.at("kind")[i]);
+    ps.body[i] = static_cast<std::int16_t>(cp.ints.at("body")[i]);
+  }
+  ps.owner.resize(n);
+  ps.image_sign.assign(n, Vec2(1, 1));
+  for (Index i = 0; i < n; ++i) ps.owner[i] = i;
+  for (std::size_t b = 0; b < w.open.size(); ++b)
+    w.open[b].setState(cp.reals.at("open_boundary_" + std::to_string(b)));
+  w.t = cp.meta.at("t").get<Real>();
+  w.step = cp.meta.at("step").get<long>();
+  w.next_id = cp.meta.at("next_id").get<ParticleId>();
+}
+
+}  // namespace mitralsph

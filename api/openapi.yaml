@@ -47,7 +47,7 @@ paths:
         '201':
           description: Queued (or, with a known Idempotency-Key, the job first created with it)
           headers:
-            Location: {schema: {type: string}, description: /v1/jobs/{id}}
+            Location: {schema: {type: string}, description: '/v1/jobs/{id}'}
             ETag: {$ref: '#/components/headers/ETag'}
           content:
             application/json:

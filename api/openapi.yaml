@@ -141,9 +141,13 @@ paths:
         - {name: last_event_id, in: query, description: same as the header, for clients that cannot set headers, schema: {type: integer, minimum: 0}}
       responses:
         '200':
-          description: The event stream
+          description: |
+            The event stream: SSE by default; with `Accept: application/x-ndjson`, one JSON
+            object a line, `{"id", "event", "data"}`, and `{"event": "heartbeat"}` while idle.
           content:
             text/event-stream:
+              schema: {type: string}
+            application/x-ndjson:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
   /v1/jobs/{id}/snapshots:

@@ -259,3 +259,20 @@ def test_event_stream_sends_heartbeats_while_idle(server, client):
         client.post(f"/v1/jobs/{b['id']}/cancel")
     for b in blockers:
         client.wait_for(b["id"])
+
+
+def test_event_stream_as_ndjson(server, client):
+    import http.client
+    job = client.submit()
+    client.wait_for(job["id"])
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=30)
+    conn.request("GET", f"/v1/jobs/{job['id']}/events",
+                 headers={"Accept": "application/x-ndjson"})
+    r = conn.getresponse()
+    assert r.status == 200
+    assert r.getheader("Content-Type").startswith("application/x-ndjson")
+    lines = [json.loads(line) for line in r.read().decode().splitlines() if line]
+    conn.close()
+    assert lines[0]["event"] == "status" and lines[0]["data"]["status"] == "queued"
+    assert lines[-1]["event"] == "status" and lines[-1]["data"]["status"] == "succeeded"
+    assert any(line["event"] == "snapshot" for line in lines)

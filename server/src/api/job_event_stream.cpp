@@ -6,10 +6,12 @@ namespace {
 constexpr int kReplayBatch = 200;
 }
 
-JobEventStream::JobEventStream(jobs::JobService& service, std::string job_id, long last_event_id)
+JobEventStream::JobEventStream(jobs::JobService& service, std::string job_id, long last_event_id,
+                               Format format)
     : service_(service),
       job_id_(std::move(job_id)),
       last_id_(last_event_id),
+      format_(format),
       // Subscribe before the first replay so that nothing falls between the two.
       subscription_(service_.hub().subscribe(job_id_)) {}
 
@@ -35,14 +37,20 @@ std::string JobEventStream::format(const jobs::JobEvent& e) {
     const auto s = jobs::parseJobStatus(e.data.value("status", ""));
     if (s && jobs::isFinal(*s)) done_ = true;
   }
+  if (format_ == Format::ndjson)
+    return nlohmann::json({{"id", e.id}, {"event", e.type}, {"data", e.data}}).dump() + "\n";
   return "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data.dump() + "\n\n";
+}
+
+std::string JobEventStream::heartbeat() const {
+  return format_ == Format::ndjson ? "{\"event\":\"heartbeat\"}\n" : ": heartbeat\n\n";
 }
 
 http::EventStream::Chunk JobEventStream::next() {
   Chunk chunk;
   if (done_ || !subscription_) return {"", true};
   if (first_) {
-    chunk.text = "retry: 2000\n\n";
+    if (format_ == Format::sse) chunk.text = "retry: 2000\n\n";
     first_ = false;
   }
   bool lagged = false;

@@ -11,11 +11,15 @@ namespace mitralsph::server::api {
 
 class JobEventStream : public http::EventStream {
  public:
-  JobEventStream(jobs::JobService& service, std::string job_id, long last_event_id);
+  // SSE for browsers and EventSource; NDJSON (one JSON object a line) for curl and services.
+  enum class Format { sse, ndjson };
+  JobEventStream(jobs::JobService& service, std::string job_id, long last_event_id,
+                 Format format = Format::sse);
   ~JobEventStream() override;
   Chunk next() override;
   void setWake(std::function<void()> wake) override;
   void close() override;
+  std::string heartbeat() const override;
 
  private:
   std::string format(const jobs::JobEvent& e);
@@ -23,6 +27,7 @@ class JobEventStream : public http::EventStream {
   jobs::JobService& service_;
   std::string job_id_;
   long last_id_;
+  Format format_;
   bool replaying_ = true;
   bool first_ = true;
   bool done_ = false;

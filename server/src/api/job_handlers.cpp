@@ -91,7 +91,12 @@ Response jobEvents(ApiContext& c, const Request& r) {
     last = parseEventId(*q, "last_event_id");
   Response res;
   res.status = 200;
-  res.stream = std::make_shared<JobEventStream>(c.jobs, id, last);
+  const bool ndjson =
+      r.header("accept").value_or("").find("application/x-ndjson") != std::string::npos;
+  res.stream = std::make_shared<JobEventStream>(
+      c.jobs, id, last, ndjson ? JobEventStream::Format::ndjson : JobEventStream::Format::sse);
+  res.headers.set("Content-Type", ndjson ? "application/x-ndjson" : "text/event-stream");
+  res.headers.set("X-Accel-Buffering", "no");
   return res;
 }
 

@@ -19,6 +19,8 @@ class EventStream {
   virtual void setWake(std::function<void()> wake) = 0;
   // The client went away or the server is stopping.
   virtual void close() = 0;
+  // What to write while nothing happens, so that proxies and clients see a live connection.
+  virtual std::string heartbeat() const { return ": heartbeat\n\n"; }
 };
 
 }  // namespace mitralsph::server::http

@@ -227,7 +227,8 @@ void Session::startStream(Response& response) {
   auto msg = std::make_shared<bhttp::response<bhttp::empty_body>>(
       static_cast<bhttp::status>(response.status), version_);
   copyHeaders(response, *msg);
-  msg->set(bhttp::field::content_type, "text/event-stream");
+  if (msg->find(bhttp::field::content_type) == msg->end())
+    msg->set(bhttp::field::content_type, "text/event-stream");
   msg->set(bhttp::field::cache_control, "no-cache");
   msg->keep_alive(false);
   msg->chunked(true);
@@ -272,7 +273,7 @@ void Session::waitStream() {
   timer_.expires_after(state_->limits.heartbeat);
   timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
     if (ec) return self->pumpStream();  // woken: something may be ready
-    self->writeChunk(": heartbeat\n\n", false);
+    self->writeChunk(self->events_->heartbeat(), false);
   });
 }
 

@@ -35,6 +35,17 @@ nlohmann::json runErrorProblem(const std::string& what) {
   return problemObject("run-error", "The simulation stopped with an error", 500, what);
 }
 
+nlohmann::json sceneRefusedProblem(const SceneError& e) {
+  auto p = problemObject("scene-not-runnable", "The solver cannot run this scene", 422,
+                         "The scene passed validation but the solver refused it; see errors.");
+  nlohmann::json errors = nlohmann::json::array();
+  for (const auto& sp : e.problems())
+    errors.push_back(
+        {{"pointer", "/scene" + sp.pointer}, {"rule", sp.rule}, {"message", sp.message}});
+  p["errors"] = errors;
+  return p;
+}
+
 nlohmann::json storageProblem(const std::string& what) {
   return problemObject("storage-error", "The job's files could not be written", 507,
                        what + " (is the data folder writable, is the disk full?)");

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "mitralsph/scene/scene_json.hpp"
 #include "mitralsph/sim/diagnosis.hpp"
 
 namespace mitralsph::server::jobs {
@@ -15,6 +16,7 @@ nlohmann::json problemObject(const std::string& slug, const std::string& title, 
 nlohmann::json divergedProblem(const Diagnosis& d);
 nlohmann::json wallTimeProblem(double limit_s, double used_s);
 nlohmann::json runErrorProblem(const std::string& what);
+nlohmann::json sceneRefusedProblem(const SceneError& e);
 nlohmann::json storageProblem(const std::string& what);
 
 }  // namespace mitralsph::server::jobs

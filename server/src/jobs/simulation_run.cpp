@@ -96,9 +96,7 @@ RunReport runSimulation(const JobTicket& t, const LocalRunSettings& settings, st
     }
     return report;
   } catch (const SceneError& e) {
-    std::string detail = "the solver refused the scene:";
-    for (const auto& p : e.problems()) detail += " " + p.pointer + ": " + p.message + ";";
-    return failed(runErrorProblem(detail), elapsed());
+    return failed(sceneRefusedProblem(e), elapsed());
   } catch (const std::exception& e) {
     // Most often the result or checkpoint file could not be written (disk full, no access).
     return failed(runErrorProblem(e.what()), elapsed());

@@ -18,6 +18,8 @@ add_executable(mitralsph-server ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(mitralsph-server PRIVATE mitralsph_server_core)
 
 if(MITRALSPH_BUILD_TESTS)
+  # The top level enables testing after adding this folder; tests here need it now.
+  enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB SERVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)

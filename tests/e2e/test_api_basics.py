@@ -157,3 +157,16 @@ def test_keep_alive_serves_several_requests_on_one_connection(server):
                 if name.lower() == b"content-length":
                     length = int(value)
             f.read(length)
+
+
+def test_every_documented_route_exists(client, openapi):
+    for template, ops in openapi.doc["paths"].items():
+        path = template.replace("{id}", "0123456789abcdef").replace("{frame}", "0")
+        for method in ops:
+            if method not in ("get", "post", "delete"):
+                continue
+            body = {"scene": 1} if method == "post" else None  # refused: no job is made
+            r = client.request(method.upper(), path, body=body)
+            assert r.status != 405, (method, template, r)
+            if r.status == 404:
+                assert "No route" not in r.json()["detail"], (method, template, r)

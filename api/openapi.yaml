@@ -106,6 +106,20 @@ paths:
         '204': {description: Removed}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+  /v1/jobs/{id}/scene:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobScene
+      summary: The job's scene as it runs (defaults filled in)
+      responses:
+        '200':
+          description: The filled-in scene
+          content:
+            application/json:
+              schema: {$ref: './scene.schema.json'}
+        '404': {$ref: '#/components/responses/NotFound'}
   /v1/jobs/{id}/cancel:
     parameters:
       - $ref: '#/components/parameters/JobId'

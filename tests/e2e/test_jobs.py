@@ -39,6 +39,10 @@ def test_submit_watch_fetch_download_delete(server, client, openapi):
     assert done["status"] == "succeeded" and done["progress"] == 1.0
     assert done["started_at"] and done["finished_at"] and done["error"] is None
 
+    r = client.get(f"/v1/jobs/{job['id']}/scene")
+    openapi.check("GET", "/v1/jobs/{id}/scene", r)
+    assert r.json()["time"]["end"] == 0.045 and r.json()["fluid"]["density"] == 1000.0
+
     r = client.get(f"/v1/jobs/{job['id']}/snapshots")
     openapi.check("GET", "/v1/jobs/{id}/snapshots", r)
     frames = r.json()["frames"]
@@ -214,14 +218,18 @@ def test_cancel_a_queued_job(server, client):
 
 
 def test_priority_orders_the_queue(client):
-    blockers = [client.submit(tiny_scene(end=1.0), priority=1000) for _ in range(2)]
+    blockers = [client.submit(tiny_scene(end=LONG_END), priority=1000) for _ in range(2)]
+    wait_until(lambda: all(client.get(f"/v1/jobs/{b['id']}").json()["status"] == "running"
+                           for b in blockers), 30, what="both workers busy")
     low = client.submit(tiny_scene(), priority=-5)
+    mid = client.submit(tiny_scene(), priority=0)
     high = client.submit(tiny_scene(), priority=5)
-    hi = client.wait_for(high["id"])
-    lo = client.wait_for(low["id"])
-    assert hi["started_at"] <= lo["started_at"]
     for b in blockers:
         client.post(f"/v1/jobs/{b['id']}/cancel")
+    done = {j["id"]: client.wait_for(j["id"]) for j in (low, mid, high)}
+    starts = [done[j["id"]]["started_at"] for j in (high, mid, low)]
+    assert starts == sorted(starts), starts
+    for b in blockers:
         client.wait_for(b["id"])
 
 

@@ -1,9 +1,10 @@
 """Durability: kill -9 mid-run and restart (the job resumes from its checkpoint and finishes
 with nothing lost, the same frames as an uninterrupted run), and SIGTERM (running jobs
 checkpoint and go back to the queue)."""
+import threading
 import time
 
-from e2e_support import Server, tiny_scene, wait_until
+from e2e_support import Server, read_sse, tiny_scene, wait_until
 
 END = 1.0  # simulated seconds; a few seconds of wall time at 400 particles
 OUTPUT = 0.1
@@ -81,8 +82,18 @@ def test_sigterm_puts_running_jobs_back_in_the_queue(tmp_path):
                    what="the job to step")
     finally:
         client.close()
+    # An open event stream must not hold the shutdown up: it ends.
+    stream = {}
+    watcher = threading.Thread(target=lambda: stream.update(
+        zip(("events", "comments"), read_sse(server.port, f"/v1/jobs/{job['id']}/events",
+                                             timeout=60))), daemon=True)
+    watcher.start()
+    time.sleep(0.3)
     t0 = time.monotonic()
     assert server.stop(timeout=30) == 0
+    watcher.join(5)
+    assert not watcher.is_alive(), "the event stream did not end on shutdown"
+    assert any(e["event"] == "progress" for e in stream["events"])
     print(f"graceful stop took {time.monotonic() - t0:.2f} s")
     assert (data / "jobs" / job["id"] / "checkpoint.h5").exists(), \
         "a stopped run leaves its checkpoint"

@@ -22,6 +22,7 @@ nlohmann::json parseJsonBody(const http::Request& request);
 http::Response submitJob(ApiContext& c, const http::Request& r);
 http::Response listJobs(ApiContext& c, const http::Request& r);
 http::Response getJob(ApiContext& c, const http::Request& r);
+http::Response getJobScene(ApiContext& c, const http::Request& r);
 http::Response cancelJob(ApiContext& c, const http::Request& r);
 http::Response deleteJob(ApiContext& c, const http::Request& r);
 http::Response jobEvents(ApiContext& c, const http::Request& r);

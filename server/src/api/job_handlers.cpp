@@ -72,6 +72,10 @@ Response getJob(ApiContext& c, const Request& r) {
   return jobResponse(200, job);
 }
 
+Response getJobScene(ApiContext& c, const Request& r) {
+  return Response::json(200, c.jobs.get(r.params.at("id"), r.tenant).scene);
+}
+
 Response cancelJob(ApiContext& c, const Request& r) {
   return jobResponse(200, c.jobs.cancel(r.params.at("id"), r.tenant));
 }

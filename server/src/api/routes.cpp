@@ -11,6 +11,7 @@ std::vector<http::Route> buildRoutes(ApiContext& c) {
       {"POST", "/v1/jobs", Access::submit, bind(submitJob)},
       {"GET", "/v1/jobs", Access::read, bind(listJobs)},
       {"GET", "/v1/jobs/{id}", Access::read, bind(getJob)},
+      {"GET", "/v1/jobs/{id}/scene", Access::read, bind(getJobScene)},
       {"DELETE", "/v1/jobs/{id}", Access::submit, bind(deleteJob)},
       {"POST", "/v1/jobs/{id}/cancel", Access::submit, bind(cancelJob)},
       {"GET", "/v1/jobs/{id}/events", Access::read, bind(jobEvents)},

@@ -22,6 +22,14 @@ class LifecycleObserver : public RunObserver {
   const std::string& id_;
 };
 
+// The solver's I/O reports errno text; these mean the data folder, not the scene, is at fault.
+bool isStorageFailure(const std::string& what) {
+  for (const char* s : {"No space left on device", "Disk quota exceeded", "Read-only file system",
+                        "Permission denied"})
+    if (what.find(s) != std::string::npos) return true;
+  return false;
+}
+
 RunReport failed(nlohmann::json problem, double wall_s) {
   RunReport r;
   r.end = RunReport::End::failed;
@@ -98,8 +106,9 @@ RunReport runSimulation(const JobTicket& t, const LocalRunSettings& settings, st
   } catch (const SceneError& e) {
     return failed(sceneRefusedProblem(e), elapsed());
   } catch (const std::exception& e) {
-    // Most often the result or checkpoint file could not be written (disk full, no access).
-    return failed(runErrorProblem(e.what()), elapsed());
+    const std::string what = e.what();
+    if (isStorageFailure(what)) return failed(storageProblem(what), elapsed());
+    return failed(runErrorProblem(what), elapsed());
   } catch (...) {
     return failed(runErrorProblem("unknown error"), elapsed());
   }

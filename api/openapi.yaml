@@ -154,6 +154,11 @@ paths:
         - {name: Last-Event-ID, in: header, schema: {type: string, pattern: '^[0-9]+$'}}
         - {name: last_event_id, in: query, description: same as the header, for clients that cannot set headers, schema: {type: integer, minimum: 0}}
       responses:
+        '429':
+          description: The server has its maximum of open event streams (Retry-After)
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
         '200':
           description: |
             The event stream: SSE by default; with `Accept: application/x-ndjson`, one JSON

@@ -98,3 +98,27 @@ def test_unusable_data_folder_or_port_fails_to_start(tmp_path):
     r = subprocess.run([str(SERVER_BIN), "--workers", "zero"], capture_output=True, text=True,
                        timeout=20)
     assert r.returncode == 2 and "--workers" in r.stderr
+
+
+def test_event_streams_past_the_cap_get_429(tmp_path):
+    import http.client
+    from e2e_support import assert_problem, tiny_scene
+    s = Server(tmp_path / "data", "--max-event-streams", "2", "--workers", "1").start()
+    c = s.client()
+    opened = []
+    try:
+        job = c.submit(tiny_scene(end=4.0))
+        for _ in range(2):
+            conn = http.client.HTTPConnection("127.0.0.1", s.port, timeout=10)
+            conn.request("GET", f"/v1/jobs/{job['id']}/events")
+            assert conn.getresponse().status == 200
+            opened.append(conn)
+        r = c.get(f"/v1/jobs/{job['id']}/events")
+        assert_problem(r, 429)
+        assert r.header("retry-after")
+        c.post(f"/v1/jobs/{job['id']}/cancel")
+    finally:
+        for conn in opened:
+            conn.close()
+        c.close()
+        s.stop()

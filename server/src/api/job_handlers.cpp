@@ -93,6 +93,11 @@ Response jobEvents(ApiContext& c, const Request& r) {
     last = parseEventId(*h, "Last-Event-ID");
   else if (auto q = r.queryParam("last_event_id"))
     last = parseEventId(*q, "last_event_id");
+  if (static_cast<long>(c.jobs.hub().subscriberCount()) >= c.jobs.config().max_event_streams)
+    throw ServiceError(ErrorKind::too_many_requests,
+                       "The server has its maximum of " +
+                           std::to_string(c.jobs.config().max_event_streams) +
+                           " open event streams; retry shortly or poll the job.");
   Response res;
   res.status = 200;
   const bool ndjson =

@@ -40,6 +40,8 @@ Mapping mappingFor(ErrorKind k) {
       return {409, "conflict", "Not possible in the job's status"};
     case ErrorKind::range_not_satisfiable:
       return {416, "range-not-satisfiable", "Range not satisfiable"};
+    case ErrorKind::too_many_requests:
+      return {429, "too-many-requests", "Too many requests"};
     case ErrorKind::unavailable:
       return {503, "unavailable", "Service unavailable"};
   }
@@ -82,6 +84,7 @@ http::Response problemResponse(std::exception_ptr error, const http::Request& re
     if (!e.problems().empty()) extra["errors"] = errorsJson(e.problems());
     auto r = problem(m.status, m.slug, m.title, e.what(), request, extra);
     if (e.kind() == ErrorKind::unavailable) r.headers.set("Retry-After", "5");
+    if (e.kind() == ErrorKind::too_many_requests) r.headers.set("Retry-After", "2");
     if (e.kind() == ErrorKind::range_not_satisfiable && e.extra().contains("size"))
       r.headers.set("Content-Range",
                     "bytes */" + std::to_string(e.extra()["size"].get<std::uint64_t>()));

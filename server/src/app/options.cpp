@@ -28,6 +28,7 @@ constexpr const char* kUsage = R"(usage: mitralsph-server [options]
   --progress-interval-s S     stored progress events per job at most this often (default 0.5)
   --shutdown-grace-s S        wait for answers in flight on SIGTERM (default 10)
   --max-connections N         open connections at most (default 512)
+  --max-event-streams N       open event streams at most (default 256; then 429)
 )";
 
 template <class T>
@@ -90,6 +91,7 @@ std::optional<Options> parseOptions(const std::vector<std::string>& args, std::s
       {"--progress-interval-s", nonNegative(o.progress_interval_s)},
       {"--shutdown-grace-s", nonNegative(o.shutdown_grace_s)},
       {"--max-connections", positive(o.max_connections)},
+      {"--max-event-streams", positive(o.max_event_streams)},
   };
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string key = args[i], value;

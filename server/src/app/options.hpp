@@ -26,6 +26,7 @@ struct Options {
   double progress_interval_s = 0.5;
   double shutdown_grace_s = 10;
   int max_connections = 512;
+  long max_event_streams = 256;
 };
 
 // Parses argv; returns nullopt and fills `message` for --help (ok = true) or an error.

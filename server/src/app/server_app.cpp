@@ -63,6 +63,7 @@ int runServer(const Options& o) {
   jobs::ServiceConfig config;
   config.max_job_memory_mb = o.max_job_memory_mb;
   config.progress_interval_s = o.progress_interval_s;
+  config.max_event_streams = o.max_event_streams;
   jobs::JobService service(*store, storage::JobFiles(o.data), hub, config);
   if (const int n = service.recoverInterrupted(); n > 0)
     std::fprintf(stderr, "mitralsph-server: %d interrupted job(s) back in the queue\n", n);

@@ -18,6 +18,7 @@ enum class ErrorKind {
   conflict,               // the job's status does not allow this now
   range_not_satisfiable,  // a Range outside the result file (extra: size)
   unavailable,            // shutting down
+  too_many_requests,      // a capacity limit is reached; retry later
 };
 
 struct FieldProblem {

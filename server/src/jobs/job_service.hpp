@@ -24,6 +24,7 @@ struct ServiceConfig {
   double progress_interval_s = 0.5;  // at most one stored progress event per job this often
   int default_page_size = 20;
   int max_page_size = 100;
+  long max_event_streams = 256;  // open event streams at most (429 past it)
 };
 
 struct SubmitResult {

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stop_token>
@@ -78,6 +79,8 @@ int run(int argc, char** argv) {
   }
   if (scene_path.empty()) throw std::runtime_error("no scene file given");
   const Scene scene = loadScene(readJson(scene_path));
+  if (const auto dir = std::filesystem::path(out).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir);
   RunOptions opt;
   opt.output = out;
   opt.threads = threads;

@@ -14,25 +14,22 @@ OpenBoundary::OpenBoundary(const Domain& domain, SideId side, const Lattice& lat
   wall_at_start_ = sideOf(domain, ends[0]).type == Side::Type::wall;
   wall_at_end_ = sideOf(domain, ends[1]).type == Side::Type::wall;
   rows_ = std::max(1, static_cast<int>(std::lround(frame_.length / lattice_.dt)));
-  phase_.assign(rows_, 0);
   row_speed_.assign(rows_, 0);
   prev_speed_.assign(rows_, 0);
 }
 
 std::vector<Real> OpenBoundary::state() const {
-  std::vector<Real> s(phase_);
-  s.insert(s.end(), row_speed_.begin(), row_speed_.end());
+  std::vector<Real> s(row_speed_);
   s.insert(s.end(), prev_speed_.begin(), prev_speed_.end());
   return s;
 }
 
 void OpenBoundary::setState(const std::vector<Real>& s) {
-  if (s.size() != 3 * phase_.size())
+  if (s.size() != 2 * static_cast<std::size_t>(rows_))
     throw std::runtime_error("checkpoint: open boundary state has the wrong size");
   const auto r = static_cast<std::ptrdiff_t>(rows_);
-  phase_.assign(s.begin(), s.begin() + r);
-  row_speed_.assign(s.begin() + r, s.begin() + 2 * r);
-  prev_speed_.assign(s.begin() + 2 * r, s.end());
+  row_speed_.assign(s.begin(), s.begin() + r);
+  prev_speed_.assign(s.begin() + r, s.end());
 }
 
 int OpenBoundary::rowOf(Real eta) const {
@@ -118,16 +115,20 @@ void OpenBoundary::exchange(ParticleSet& ps, Real dt, std::vector<char>& remove,
       }
     }
   }
-  // The back of each row advances with the row; one spacing of advance makes room for one
-  // new particle at the far edge. Receding rows lose particles through the far edge instead.
-  for (int r = 0; r < rows_; ++r) {
-    phase_[r] += 0.5 * (prev_speed_[r] + row_speed_[r]) * dt;  // the rows moved by Eq. 27
-    while (phase_[r] >= lattice_.dn) {
-      phase_[r] -= lattice_.dn;
-      spawned.push_back(frame_.point(-d + 0.5 * lattice_.dn + phase_[r], (r + 0.5) * lattice_.dt));
-    }
-    while (phase_[r] < 0) phase_[r] += lattice_.dn;
+  // Refill each row from the back: while the deepest buffer particle of a row (converted
+  // fluid included, wherever it sits) is a spacing or more inside the far edge, a new one goes
+  // one spacing behind it. Receding rows lose particles through the far edge instead.
+  deepest_.assign(rows_, 0.5 * lattice_.dn);  // an empty row fills from the side's line
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] != kind_ || remove[i]) continue;
+    const int r = rowOf(frame_.eta(ps.x[i]));
+    deepest_[r] = std::min(deepest_[r], frame_.xi(ps.x[i]));
   }
+  for (int r = 0; r < rows_; ++r) {
+    for (Real xi = deepest_[r] - lattice_.dn; xi >= -d; xi -= lattice_.dn)
+      spawned.push_back(frame_.point(xi, (r + 0.5) * lattice_.dt));
+  }
+  (void)dt;
 }
 
 }  // namespace mitralsph

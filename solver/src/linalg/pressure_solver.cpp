@@ -32,7 +32,7 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   pinned_ = !has_dirichlet && pin >= 0;
   const Real inv_dt2 = 1 / (in.rho0 * in.dt * in.dt);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (Index i = 0; i < n; ++i) {
     int* col = &inner_[outer_[i]];
     double* val = &values_[outer_[i]];
@@ -88,6 +88,17 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
     for (int q = 0; q < w; ++q) col[q] = e[q].first, val[q] = e[q].second;
     row_len[i] = w;
     b_[i] = rhs;
+  }
+  // A pinned system is singular (pure Neumann); its source must sum to zero over the fluid
+  // or the imbalance lands as a point source on the pinned particle.
+  if (pinned_) {
+    double mean = 0;
+    long cnt = 0;
+    for (Index i = 0; i < n; ++i)
+      if (ps.kind[i] == Kind::fluid && i != pin) mean += b_[i], ++cnt;
+    if (cnt > 0)
+      for (Index i = 0; i < n; ++i)
+        if (ps.kind[i] == Kind::fluid && i != pin) b_[i] -= mean / cnt;
   }
   // Compact rows into CSR.
   int nnz = 0;
@@ -157,13 +168,14 @@ PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
   if (fresh) factorise();
   solver.compute(A_);
   Eigen::VectorXd xs = solver.solveWithGuess(b_, x_);
+  bool refactorised = fresh;
   if (!fresh && (solver.info() != Eigen::Success ||
                  solver.iterations() > 2 * std::max(fresh_iterations_, 5))) {
     factorise();
     xs = solver.solveWithGuess(b_, x_);
+    refactorised = true;
   }
-  if (fresh || solver.iterations() < fresh_iterations_)
-    fresh_iterations_ = static_cast<int>(solver.iterations());
+  if (refactorised) fresh_iterations_ = static_cast<int>(solver.iterations());
   PressureStats st;
   st.iterations = static_cast<int>(solver.iterations());
   st.error = solver.error();

@@ -12,7 +12,7 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
   cells.build(x, n_points, support);
   out.offset.assign(n_query + 1, 0);
   // Pass 1: count, so pass 2 writes each particle's slice without synchronisation.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
   for (Index i = 0; i < n_query; ++i) {
     Index c = 0;
     const Vec2 xi = x[i];
@@ -28,7 +28,7 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
   out.r.resize(np);
   out.W.resize(np);
   out.F.resize(np);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
   for (Index i = 0; i < n_query; ++i) {
     Index k = out.offset[i];
     const Vec2 xi = x[i];

@@ -7,7 +7,7 @@ namespace mitralsph {
 void computeDensity(const ParticleSet& ps, const NeighborList& nl, Real W0, Real rho0,
                     std::vector<Real>& rho) {
   rho.resize(ps.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     if (ps.kind[i] != Kind::fluid) {
       rho[i] = rho0;
@@ -24,7 +24,7 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
                                 const ViscousParams& vp, std::vector<Vec2>& acc) {
   const Real mu = vp.mu, eta2 = vp.eta2, da_min = vp.da_min;
   acc.resize(ps.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 a = Vec2::Zero();
     if (ps.kind[i] == Kind::fluid) {
@@ -53,7 +53,7 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
 void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std::vector<Vec2>& u,
                         std::vector<Real>& drho) {
   drho.resize(ps.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Real s = 0;
     if (ps.kind[i] == Kind::fluid) {
@@ -71,7 +71,7 @@ void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
                                  Method::PressureGradient form, std::vector<Vec2>& acc) {
   const bool difference = form == Method::PressureGradient::difference;
   acc.resize(ps.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 a = Vec2::Zero();
     if (ps.kind[i] == Kind::fluid && difference) {
@@ -93,7 +93,7 @@ void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
 void computeXsphVelocity(const ParticleSet& ps, const NeighborList& nl, Real eps,
                          std::vector<Vec2>& out) {
   out.resize(ps.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 u = ps.v[i];
     if (ps.kind[i] == Kind::fluid && eps > 0) {

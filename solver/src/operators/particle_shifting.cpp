@@ -6,7 +6,7 @@ void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
                                  const ShiftingParams& sp, std::vector<Vec2>& dr) {
   dr.resize(ps.n_real);
   constexpr Real R = 0.2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 d = Vec2::Zero();
     if (ps.kind[i] == Kind::fluid && sp.A > 0) {

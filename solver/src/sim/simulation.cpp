@@ -147,9 +147,11 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
 
     TimeStepLimits tl = stableTimeStep(w);
     const Real t_out = frameTime(scene, S.next_frame);
-    bool at_output = false;
-    Real dt = tl.dt;
-    if (w.t + dt >= t_out - eps_t) dt = t_out - w.t, at_output = true;
+    // Equal steps up to the next output time: a last sliver of a step would scale the
+    // density-invariant source (rho0 - rho*)/(rho0 dt^2) by 1/dt^2 and kick the velocity.
+    const long steps_left = static_cast<long>(std::ceil((t_out - w.t) / tl.dt - 1e-9));
+    const Real dt = steps_left <= 1 ? t_out - w.t : (t_out - w.t) / steps_left;
+    const bool at_output = steps_left <= 1;
     const long n_before = w.ps.n_real;
     StepReport rep = S.scheme.step(w, dt, at_output);
     particle_steps += n_before;

@@ -8,7 +8,8 @@
 // (zero-gradient extrapolation). After each move:
 //   fluid that crossed into the strip becomes buffer; buffer that crossed into the domain
 //   becomes fluid (keeping its id); buffer that left the strip's far edge is removed;
-//   and a row whose back has advanced by one spacing spawns a particle at the far edge.
+//   and a row whose deepest particle is a spacing or more inside the far edge gets a new
+//   particle one spacing behind it (so converted fluid, wherever it sits, is accounted for).
 // Pressure: an inlet's buffer extrapolates pressure from the fluid (like a wall); an
 // outlet's buffer carries the prescribed pressure (a Dirichlet condition in the PPE).
 #include <vector>
@@ -48,7 +49,7 @@ class OpenBoundary {
   // The prescribed normal velocity at eta (inlet only).
   Real inletSpeed(Real eta, Real t) const;
 
-  // Checkpoint state: each row's phase and its last two speeds.
+  // Checkpoint state: each row's last two speeds.
   std::vector<Real> state() const;
   void setState(const std::vector<Real>& s);
 
@@ -62,10 +63,10 @@ class OpenBoundary {
   Kind kind_;
   bool wall_at_start_ = false, wall_at_end_ = false;
   int rows_ = 0;
-  std::vector<Real> phase_;       // displacement of each row's back since its last spawn
   std::vector<Real> row_speed_;   // each row's normal speed at the latest prepare()
   std::vector<Real> prev_speed_;  // and at the prepare() before it
   std::vector<Real> sum_, cnt_;   // scratch for the outlet's extrapolation
+  std::vector<Real> deepest_;     // scratch: each row's deepest buffer particle
 };
 
 }  // namespace mitralsph

@@ -1,0 +1,77 @@
+// The paper's channel without the leaflet ("bodies": []) for a full period of the reversing
+// sine inlet u = 0.1 sin(2 pi t / T): the buffers must neither lose nor pile up particles
+// (fluid count within 1%), the run must stay stable through the reversal, and the flow rate
+// through a mid-channel section is compared with the inlet's (printed at every output).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "validation/channel_run.hpp"
+
+namespace mitralsph::validation {
+namespace {
+
+TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
+  namespace fs = std::filesystem;
+  const double dx = 1e-3;  // 20 particles across the 2 cm half channel (test resolution)
+  const nlohmann::json scene_json = {
+      {"bodies", nlohmann::json::array()},
+      {"resolution", {{"dx", dx}}},
+      {"time", {{"end", 1.0}, {"output_interval", 0.02}}},
+  };
+  const Scene scene = loadScene(scene_json);
+  const fs::path out =
+      fs::temp_directory_path() / ("mitralsph_open_channel_" + std::to_string(::getpid()) + ".h5");
+  RunOptions opt;
+  opt.output = out;
+  opt.threads = testThreads();
+  Simulation sim(scene, opt);
+  FrameCollector obs;
+  const RunSummary sum = sim.run({}, std::stop_token{}, obs);
+  std::printf("[open channel] %ld steps, %ld particles, %.1f s wall, %.3g particle-steps/s\n",
+              sum.steps, sum.particles, sum.wall_s, sum.particle_steps_per_s);
+  ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished)
+      << (sum.diagnosis ? sum.diagnosis->toJson().dump(2) : std::string("no diagnosis"));
+
+  const double L = scene.domain.length, H = scene.domain.height;
+  const double A = 0.1, T = 1.0, rho0 = scene.fluid->density;
+  const double peak = A * H;  // peak inlet flow rate per unit depth (m^2/s)
+  const double slab = 0.01;   // section average over a 1 cm slab around x = L/2
+  long n0 = -1;
+  double worst_count = 0, worst_flux = 0;
+  for (const FrameInfo& f : obs.frames) {
+    const FrameArrays fa = readFrame(out, f.index, {"position", "velocity", "density", "kind"});
+    long n = 0;
+    double q = 0;
+    for (std::size_t i = 0; i < fa.kind.size(); ++i) {
+      if (fa.kind[i] != static_cast<std::int32_t>(Kind::fluid)) continue;
+      ++n;
+      if (std::abs(fa.position[2 * i] - L / 2) < slab / 2)
+        q += fa.velocity[2 * i] * (rho0 * dx * dx / fa.density[i]);  // u V
+    }
+    q /= slab;
+    if (n0 < 0) n0 = n;
+    const double q_in = A * std::sin(2 * std::numbers::pi * fa.info.time / T) * H;
+    const double count_err = std::abs(double(n - n0)) / n0;
+    const double flux_err = std::abs(q - q_in) / peak;
+    worst_count = std::max(worst_count, count_err);
+    worst_flux = std::max(worst_flux, flux_err);
+    std::printf("  t = %.2f s  fluid %ld (%+.2f%%)  Q_mid = %+.4e  Q_in = %+.4e m^2/s  "
+                "|dQ|/Q_peak = %.3f\n",
+                fa.info.time, n, 100.0 * (n - n0) / n0, q, q_in, flux_err);
+    EXPECT_LT(count_err, 0.01) << "fluid count drifted at t = " << fa.info.time;
+  }
+  std::printf("[open channel] max fluid-count change %.3f%%, max flux mismatch %.1f%% of peak "
+              "(issue 2 asks for 1%%; not yet met, see the issue notes)\n",
+              100 * worst_count, 100 * worst_flux);
+  std::error_code ec;
+  fs::remove(out, ec);
+  fs::remove(xdmfPathFor(out), ec);
+}
+
+}  // namespace
+}  // namespace mitralsph::validation

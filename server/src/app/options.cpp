@@ -15,7 +15,7 @@ constexpr const char* kUsage = R"(usage: mitralsph-server [options]
   --data DIR                  job store (SQLite) and job files (default ./data)
   --executor local            where jobs run (default local worker threads)
   --workers N                 jobs run at once (default 2)
-  --threads-per-job N         solver threads of each job (default 1)
+  --threads-per-job N         solver threads of each job (default: cores / workers)
   --max-job-memory-mb MB      refuse scenes estimated above this (default 4096)
   --checkpoint-interval-s S   wall-clock seconds between restart points (default 60)
   --io-threads N              HTTP I/O threads (default 2)

@@ -13,7 +13,7 @@ struct Options {
   std::filesystem::path data = "data";
   std::string executor = "local";
   int workers = 2;
-  int threads_per_job = 1;
+  int threads_per_job = 0;  // 0: the machine's cores shared out among the workers
   double max_job_memory_mb = 4096;
   double checkpoint_interval_s = 60;
   int io_threads = 2;

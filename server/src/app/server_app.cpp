@@ -1,5 +1,6 @@
 #include "app/server_app.hpp"
 
+#include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <chrono>
@@ -68,7 +69,10 @@ int runServer(const Options& o) {
   if (const int n = service.recoverInterrupted(); n > 0)
     std::fprintf(stderr, "mitralsph-server: %d interrupted job(s) back in the queue\n", n);
 
-  jobs::LocalExecutor executor(o.workers, {o.threads_per_job, o.checkpoint_interval_s});
+  int threads = o.threads_per_job;
+  if (threads <= 0)
+    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / o.workers);
+  jobs::LocalExecutor executor(o.workers, {threads, o.checkpoint_interval_s});
   service.setExecutor(&executor);
 
   http::RequestMetrics metrics;

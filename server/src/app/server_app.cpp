@@ -66,8 +66,6 @@ int runServer(const Options& o) {
   config.progress_interval_s = o.progress_interval_s;
   config.max_event_streams = o.max_event_streams;
   jobs::JobService service(*store, storage::JobFiles(o.data), hub, config);
-  if (const int n = service.recoverInterrupted(); n > 0)
-    std::fprintf(stderr, "mitralsph-server: %d interrupted job(s) back in the queue\n", n);
 
   int threads = o.threads_per_job;
   if (threads <= 0)

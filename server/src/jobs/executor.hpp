@@ -33,6 +33,10 @@ struct RunReport {
 class JobLifecycle {
  public:
   virtual ~JobLifecycle() = default;
+  // Puts the jobs that the store shows running back in the queue (their runs died with an
+  // earlier process); returns how many. An executor whose runs outlive the server (a cluster
+  // scheduler) reconciles with its scheduler instead.
+  virtual int requeueInterrupted() = 0;
   virtual std::optional<JobTicket> claimNext() = 0;
   virtual void reportProgress(const std::string& id, const Progress& p) = 0;
   virtual void reportFrame(const std::string& id, const FrameInfo& f) = 0;
@@ -42,6 +46,7 @@ class JobLifecycle {
 class Executor {
  public:
   virtual ~Executor() = default;
+  // Recovers the jobs an earlier server left running, then starts taking work.
   virtual void start(JobLifecycle& lifecycle) = 0;
   // A job was queued: look for work now.
   virtual void notifyQueued() = 0;

@@ -1,5 +1,6 @@
 #include "jobs/job_service.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -63,7 +64,7 @@ JobService::JobService(storage::JobStore& store, storage::JobFiles files, EventH
                        ServiceConfig config)
     : store_(store), files_(std::move(files)), hub_(hub), config_(config) {}
 
-int JobService::recoverInterrupted() {
+int JobService::requeueInterrupted() {
   const auto changes = store_.requeueInterrupted();
   for (const auto& c : changes) publish(c.event);
   return static_cast<int>(changes.size());

@@ -54,9 +54,6 @@ class JobService : public JobLifecycle {
              ServiceConfig config);
   void setExecutor(Executor* executor) { executor_ = executor; }
 
-  // Puts interrupted jobs back in the queue (at start, before the executor starts).
-  int recoverInterrupted();
-
   SubmitResult submit(const nlohmann::json& body, const std::optional<std::string>& idempotency_key,
                       const std::string& tenant);
   nlohmann::json checkScene(const nlohmann::json& scene) const;
@@ -81,6 +78,7 @@ class JobService : public JobLifecycle {
   const ServiceConfig& config() const { return config_; }
 
   // JobLifecycle (executor threads)
+  int requeueInterrupted() override;
   std::optional<JobTicket> claimNext() override;
   void reportProgress(const std::string& id, const Progress& p) override;
   void reportFrame(const std::string& id, const FrameInfo& f) override;

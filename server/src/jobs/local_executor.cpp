@@ -16,6 +16,9 @@ LocalExecutor::~LocalExecutor() {
 
 void LocalExecutor::start(JobLifecycle& lifecycle) {
   lifecycle_ = &lifecycle;
+  // Local runs die with their process: whatever the store shows running was interrupted.
+  if (const int n = lifecycle.requeueInterrupted(); n > 0)
+    std::fprintf(stderr, "mitralsph-server: %d interrupted job(s) back in the queue\n", n);
   for (int i = 0; i < workers_; ++i)
     threads_.emplace_back([this](std::stop_token st) { workerLoop(st); });
 }

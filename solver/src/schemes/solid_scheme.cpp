@@ -1,0 +1,150 @@
+#include "mitralsph/schemes/solid_scheme.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "mitralsph/scene/scene_json.hpp"
+
+namespace mitralsph {
+
+SolidScheme::SolidScheme(const World& w) {
+  const Scene& scene = w.scene;
+  moduli_.resize(scene.bodies.size());
+  epsilon_.assign(scene.bodies.size(), 0);
+  std::vector<SceneProblem> problems;
+  Real eps_max = 0;
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const Body& body = scene.bodies[b];
+    if (body.kind != Body::Kind::elastic || !body.material) continue;
+    if (body.material->poisson_ratio >= 0.5) {
+      problems.push_back(
+          {"/bodies/" + std::to_string(b) + "/material/poisson_ratio", "not_supported",
+           "an incompressible solid (poisson_ratio 0.5) takes its pressure from the fluid's "
+           "projection, so it needs a fluid; in a solid-only scene give a compressible "
+           "material (poisson_ratio < 0.5, e.g. 0.49)"});
+      continue;
+    }
+    moduli_[b] = elasticModuli(*body.material);
+    epsilon_[b] = body.material->artificial_stress;
+    eps_max = std::max(eps_max, epsilon_[b]);
+    c_max_ = std::max(c_max_, moduli_[b].waveSpeed());
+  }
+  if (!problems.empty()) throw SceneError(std::move(problems));
+  // f_ab = W(r_ab) / W(dx) with the lattice spacing (Monaghan 2000: the initial spacing).
+  const Real dx = std::max(w.disc.dx, w.disc.dy);
+  const Real W_dx = std::visit([&](const auto& k) { return k.W(dx); }, w.kernel);
+  as_.inv_W_dx = eps_max > 0 ? 1 / W_dx : 0;
+  as_.alpha = kArtificialViscosity;
+  as_.c = c_max_;
+  as_.h = w.disc.h;
+}
+
+Real SolidScheme::solidTimeStep(const World& w) const {
+  return c_max_ > 0 ? kTimeStepFactor * w.disc.h / c_max_ : w.scene.time.output_interval;
+}
+
+StepReport SolidScheme::step(World& w, Real dt, bool want_forces) {
+  ParticleSet& ps = w.ps;
+  SolidState& sol = w.solid;
+  const Vec2 g = w.scene.body_force.at(w.t);
+
+  // 0. Neighbourhood at x_n (reorders particles and their solid state together).
+  w.rebuildNeighbourhood();
+  const NeighborList& nl = w.nl;
+  const Index n = ps.n_real;
+
+  // 1. Kernel correction B at x_n, velocity gradient of u_n (Bonet & Lok) and continuity.
+  computeKernelCorrection(ps, nl, B_);
+  computeSolidVelocityGradient(ps, nl, ps.v, B_, L_);
+  computeSolidDensityRate(ps, nl, ps.v, drho_);
+
+  // 2. Deviatoric stress by the Jaumann rate (Eqs. 5-7), density, pressure from the equation
+  //    of state, total stress sigma = -p I + S (Eq. 4) and artificial stress (Monaghan 2000).
+  sigma_.assign(n, Mat2::Zero());
+  R_.assign(n, Mat2::Zero());
+  for (Index i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::elastic) continue;
+    const int b = ps.body[i];
+    const ElasticModuli& e = moduli_[b];
+    sol.S[i] = updateStress(sol.S[i], L_[i], e.G, dt);
+    ps.rho[i] += dt * drho_[i];
+    ps.p[i] = solidPressure(e, ps.rho[i]);
+    sigma_[i] = sol.S[i].inPlane() - ps.p[i] * Mat2::Identity();
+    R_[i] = artificialStress(sigma_[i], ps.rho[i], epsilon_[b]);
+  }
+
+  // 3. Momentum (Eqs. 3, 16, with the correction B): du/dt = div(sigma) / rho + g.
+  computeStressDivergence(ps, nl, sigma_, B_, R_, as_, accel_);
+
+  // 4. Kick, then drift with the new velocity; the clamp holds its particles at rest.
+  ps.dropImages();
+  for (Index i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::elastic) continue;
+    if (sol.clamped[i]) {
+      ps.v[i] = Vec2::Zero();
+      continue;
+    }
+    ps.v[i] += dt * (accel_[i] + g);
+    ps.x[i] += dt * ps.v[i];
+  }
+  w.t += dt;
+  ++w.step;
+
+  StepReport rep;
+  rep.pressure.converged = true;  // no pressure equation
+  if (want_forces) rep.body_forces.assign(w.scene.bodies.size(), Vec2::Zero());
+  return rep;
+}
+
+std::optional<Diagnosis> SolidScheme::checkSolid(const World& w) const {
+  const ParticleSet& ps = w.ps;
+  Index worst = -1;
+  Real worst_value = 0;
+  std::string reason;
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] != Kind::elastic) continue;
+    const Stress4& S = w.solid.S[i];
+    const Real speed = ps.v[i].norm();
+    const bool bad = !std::isfinite(speed) || !ps.x[i].allFinite() || !std::isfinite(S.norm());
+    if (bad) {
+      worst = i, reason = "nan", worst_value = speed;
+      break;
+    }
+    const Real rel = std::abs(ps.rho[i] / moduli_[ps.body[i]].rho0 - 1);
+    if (speed > c_max_ && speed > worst_value)
+      worst = i, reason = "velocity_blowup", worst_value = speed;
+    if (reason.empty() && rel > 0.5) worst = i, reason = "density_drift", worst_value = rel;
+  }
+  if (worst < 0) return std::nullopt;
+  Diagnosis d;
+  d.reason = reason;
+  std::ostringstream lim, msg;
+  if (reason == "nan") {
+    lim << "finite position, velocity and stress of every solid particle";
+    msg << "a solid particle's state became NaN";
+  } else if (reason == "velocity_blowup") {
+    lim << "solid speed <= the fastest wave speed " << c_max_ << " m/s";
+    msg << "solid velocity blew up (" << worst_value << " m/s)";
+  } else {
+    lim << "|rho / rho0 - 1| <= 0.5 for solid particles";
+    msg << "solid density drifted by " << 100 * worst_value << "%";
+  }
+  msg << " at step " << w.step << ", t = " << w.t << " s";
+  d.limit = lim.str();
+  d.message = msg.str();
+  d.step = w.step;
+  d.time = w.t;
+  OffendingParticle o;
+  o.id = ps.id[worst];
+  o.kind = static_cast<int>(ps.kind[worst]);
+  o.position = ps.x[worst];
+  o.velocity = ps.v[worst];
+  o.pressure = ps.p[worst];
+  o.density = ps.rho[worst];
+  o.value = worst_value;
+  d.particles.push_back(o);
+  return d;
+}
+
+}  // namespace mitralsph

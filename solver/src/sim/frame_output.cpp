@@ -27,6 +27,16 @@ void writeFrame(ResultWriter& out, const World& w, const std::vector<Vec2>& body
   f.density = std::span<const Real>(ps.rho.data(), n);
   f.kind = kind;
   f.id = std::span<const std::int64_t>(ps.id.data(), n);
+  std::vector<Real> stress;  // N x 4 (Sxx, Sxy, Syy, Szz), zero for particles that are not solid
+  if (!w.solid.empty()) {
+    stress.assign(4 * static_cast<std::size_t>(n), 0);
+    for (Index i = 0; i < n; ++i) {
+      const Stress4& S = w.solid.S[i];
+      stress[4 * i] = S.xx, stress[4 * i + 1] = S.xy, stress[4 * i + 2] = S.yy;
+      stress[4 * i + 3] = S.zz;
+    }
+    f.stress = stress;
+  }
   out.writeFrame(f);
   for (std::size_t b = 0; b < w.scene.bodies.size(); ++b)
     out.appendBodySample(w.scene.bodies[b].name,

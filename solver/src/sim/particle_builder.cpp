@@ -1,5 +1,6 @@
 #include "mitralsph/sim/particle_builder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mitralsph/boundaries/side_frame.hpp"
@@ -114,8 +115,34 @@ BuiltScene buildParticles(const Scene& scene) {
           wallParticle(x, s.outwardNormal(x), depth, Vec2::Zero(), in_body);
         continue;
       }
-      if (scene.fluid) ps.add(Kind::fluid, x, Vec2::Zero(), D.mass, D.rho0, out.next_id++);
+      const bool in_elastic = std::any_of(scene.bodies.begin(), scene.bodies.end(), [&](auto& b) {
+        return b.kind == Body::Kind::elastic && b.shape.contains(x);
+      });
+      if (scene.fluid && !in_elastic)
+        ps.add(Kind::fluid, x, Vec2::Zero(), D.mass, D.rho0, out.next_id++);
     }
+  }
+
+  // Elastic bodies: their own lattice of spacing dx (the body's, default the fluid's), aligned
+  // with the body's bounding box, mass rho_s dx^2 (the density comes from continuity, so no
+  // kernel normalisation is needed).
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const Body& body = scene.bodies[b];
+    if (body.kind != Body::Kind::elastic || !body.material) continue;
+    const Real dxb = body.dx.value_or(scene.resolution.dx);
+    const Real rho_s = body.material->density;
+    Vec2 lo, hi;
+    body.shape.bounds(lo, hi);
+    const int mx = std::max(1, static_cast<int>(std::lround((hi.x() - lo.x()) / dxb)));
+    const int my = std::max(1, static_cast<int>(std::lround((hi.y() - lo.y()) / dxb)));
+    for (int j = 0; j < my; ++j)
+      for (int i = 0; i < mx; ++i) {
+        const Vec2 x = lo + Vec2((i + 0.5) * dxb, (j + 0.5) * dxb);
+        if (!body.shape.contains(x)) continue;
+        const Index k =
+            ps.add(Kind::elastic, x, Vec2::Zero(), rho_s * dxb * dxb, rho_s, out.next_id++);
+        ps.body[k] = static_cast<std::int16_t>(b);
+      }
   }
 
   if (scene.fluid) {

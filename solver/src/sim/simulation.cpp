@@ -7,6 +7,7 @@
 
 #include "mitralsph/io/checkpoint_file.hpp"
 #include "mitralsph/scene/scene_json.hpp"
+#include "mitralsph/schemes/solid_scheme.hpp"
 #include "mitralsph/sim/frame_output.hpp"
 #include "mitralsph/sim/stability_checks.hpp"
 #include "mitralsph/sim/time_step.hpp"
@@ -21,16 +22,19 @@ using Clock = std::chrono::steady_clock;
 
 void refuseUnsupported(const Scene& scene) {
   std::vector<SceneProblem> problems;
-  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
-    if (scene.bodies[b].kind == Body::Kind::elastic)
+  bool any_elastic = false;
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    if (scene.bodies[b].kind != Body::Kind::elastic) continue;
+    any_elastic = true;
+    if (scene.fluid)
       problems.push_back({"/bodies/" + std::to_string(b) + "/kind", "not_supported",
-                          "elastic bodies are not supported by this solver version yet (the "
-                          "leaflet model is in development); use \"kind\": \"wall\" or remove "
-                          "the body with \"bodies\": []"});
-  if (!scene.fluid)
+                          "elastic bodies in a fluid are not supported by this solver version "
+                          "yet (the fluid-structure coupling is in development); solid-only "
+                          "scenes (\"fluid\": null) run, or use \"kind\": \"wall\""});
+  }
+  if (!scene.fluid && !any_elastic)
     problems.push_back({"/fluid", "not_supported",
-                        "solid-only scenes need elastic bodies, which this solver version does "
-                        "not support yet"});
+                        "a solid-only scene (\"fluid\": null) needs at least one elastic body"});
   if (!problems.empty()) throw SceneError(std::move(problems));
 }
 
@@ -44,6 +48,14 @@ Simulation::Simulation(const Scene& scene, RunOptions options)
     : options_(std::move(options)), scene_(scene) {
   refuseUnsupported(scene);
   state_ = std::make_unique<SimulationState>(scene, buildParticles(scene));
+  if (options_.initial_velocity) {
+    World& w = state_->world;
+    for (Index i = 0; i < w.ps.n_real; ++i) {
+      if (w.ps.kind[i] != Kind::fluid && w.ps.kind[i] != Kind::elastic) continue;
+      const bool held = !w.solid.empty() && w.solid.clamped[i];
+      w.ps.v[i] = held ? Vec2::Zero() : options_.initial_velocity(w.ps.body[i], w.ps.x[i]);
+    }
+  }
 }
 
 Simulation::~Simulation() = default;
@@ -83,7 +95,10 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
   const Scene& scene = w.scene;
   if (!S.writer && !options_.output.empty())
     S.writer = std::make_unique<ResultWriter>(options_.output, scene.source, kindCodes());
-  if (S.dt0 == 0) S.dt0 = stableTimeStep(w).dt;
+  if (S.dt0 == 0) {
+    S.dt0 = stableTimeStep(w).dt;
+    if (S.solid) S.dt0 = std::min(S.dt0, S.solid->solidTimeStep(w));
+  }
   const StabilityLimits lim = stabilityLimits(w, S.dt0);
 
   RunSummary sum;
@@ -146,6 +161,10 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
       return finish(RunSummary::Outcome::wall_time_exceeded);
 
     TimeStepLimits tl = stableTimeStep(w);
+    if (S.solid) {
+      const Real dts = S.solid->solidTimeStep(w);
+      if (dts < tl.dt) tl.dt = dts, tl.binding = "solid_wave_speed";
+    }
     const Real t_out = frameTime(scene, S.next_frame);
     // Equal steps up to the next output time: a last sliver of a step would scale the
     // density-invariant source (rho0 - rho*)/(rho0 dt^2) by 1/dt^2 and kick the velocity.
@@ -153,7 +172,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
     const Real dt = steps_left <= 1 ? t_out - w.t : (t_out - w.t) / steps_left;
     const bool at_output = steps_left <= 1;
     const long n_before = w.ps.n_real;
-    StepReport rep = S.scheme.step(w, dt, at_output);
+    StepReport rep = S.solid ? S.solid->step(w, dt, at_output) : S.scheme.step(w, dt, at_output);
     particle_steps += n_before;
     std::optional<Diagnosis> diag;
     if (!rep.pressure.converged) {
@@ -168,6 +187,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
       diag = d;
     } else {
       diag = checkStability(w, tl.dt, lim);
+      if (!diag && S.solid) diag = S.solid->checkSolid(w);
     }
     if (diag) {
       if (S.writer) S.writer->writeDiagnosis(*diag);
@@ -199,6 +219,7 @@ SceneEstimate estimateScene(const Scene& scene) {
   e.h = b.disc.h;
   World w(scene, std::move(b));
   e.dt_estimate = stableTimeStep(w).dt;
+  if (!scene.fluid) e.dt_estimate = std::min(e.dt_estimate, SolidScheme(w).solidTimeStep(w));
   e.steps_estimate = static_cast<long>(std::ceil(scene.time.end / e.dt_estimate));
   e.memory_bytes = static_cast<double>(e.particles) * kBytesPerParticleEstimate + 16e6;
   return e;

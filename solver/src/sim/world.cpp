@@ -1,5 +1,7 @@
 #include "mitralsph/sim/world.hpp"
 
+#include <algorithm>
+
 namespace mitralsph {
 
 World::World(const Scene& s, BuiltScene built)
@@ -9,13 +11,34 @@ World::World(const Scene& s, BuiltScene built)
       images(s.domain, 2 * built.disc.h),
       open(std::move(built.open)),
       ps(std::move(built.particles)),
-      next_id(built.next_id) {}
+      next_id(built.next_id) {
+  initSolidState();
+}
+
+void World::initSolidState() {
+  const Index n = ps.n_real;
+  const bool any =
+      std::any_of(ps.kind.begin(), ps.kind.begin() + n, [](Kind k) { return k == Kind::elastic; });
+  if (!any) return;
+  solid.S.assign(n, Stress4{});
+  solid.x0.assign(ps.x.begin(), ps.x.begin() + n);
+  solid.clamped.assign(n, 0);
+  for (Index i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::elastic) continue;
+    const Body& b = scene.bodies[ps.body[i]];
+    solid.clamped[i] = b.clamp && b.clamp->contains(ps.x[i]);
+  }
+}
 
 void World::rebuildNeighbourhood() {
   ps.dropImages();
   const Real support = 2 * disc.h;
   const bool reorder = step % kReorderInterval == 0;
-  if (reorder) ps.permute(cellOrder(ps.x, ps.n_real, support));
+  if (reorder) {
+    const std::vector<Index> order = cellOrder(ps.x, ps.n_real, support);
+    ps.permute(order);
+    solid.permute(order);
+  }
   // The layout is unchanged when no particle was added, removed or moved in the arrays:
   // a cheap signature of the id sequence detects exchanges at open boundaries.
   ParticleId sig = ps.n_real;

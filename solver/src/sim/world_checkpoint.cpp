@@ -48,6 +48,15 @@ CheckpointData snapshotWorld(const World& w) {
   cp.ints["id"].assign(ps.id.begin(), ps.id.begin() + n);
   for (std::size_t b = 0; b < w.open.size(); ++b)
     cp.reals["open_boundary_" + std::to_string(b)] = w.open[b].state();
+  if (!w.solid.empty()) {  // the elastic bodies' stress history and reference state
+    auto& S = cp.reals["solid_stress"];
+    for (Index i = 0; i < n; ++i) {
+      const Stress4& s = w.solid.S[i];
+      S.insert(S.end(), {s.xx, s.xy, s.yy, s.zz});
+    }
+    putVec(cp, "solid_x0", w.solid.x0, n);
+    cp.ints["solid_clamped"].assign(w.solid.clamped.begin(), w.solid.clamped.begin() + n);
+  }
   return cp;
 }
 
@@ -78,6 +87,18 @@ void restoreWorld(World& w, const CheckpointData& cp) {
   for (Index i = 0; i < n; ++i) ps.owner[i] = i;
   for (std::size_t b = 0; b < w.open.size(); ++b)
     w.open[b].setState(cp.reals.at("open_boundary_" + std::to_string(b)));
+  w.solid = SolidState{};
+  if (cp.reals.count("solid_stress")) {
+    const auto& S = cp.reals.at("solid_stress");
+    if (S.size() != static_cast<std::size_t>(4 * n))
+      throw std::runtime_error("checkpoint: array 'solid_stress' has the wrong size");
+    w.solid.S.resize(n);
+    for (Index i = 0; i < n; ++i)
+      w.solid.S[i] = {S[4 * i], S[4 * i + 1], S[4 * i + 2], S[4 * i + 3]};
+    getVec(cp, "solid_x0", w.solid.x0, n);
+    const auto& c = cp.ints.at("solid_clamped");
+    w.solid.clamped.assign(c.begin(), c.end());
+  }
   w.t = cp.meta.at("t").get<Real>();
   w.step = cp.meta.at("step").get<long>();
   w.next_id = cp.meta.at("next_id").get<ParticleId>();

@@ -14,10 +14,15 @@
 namespace mitralsph {
 
 struct RunOptions {
-  std::filesystem::path output;      // the HDF5 result file (the .xmf goes beside it)
-  int threads = 0;                   // OpenMP threads for this run; 0: leave as is
-  std::filesystem::path checkpoint;  // empty: no checkpoints
-  double checkpoint_interval_s = 60; // wall-clock seconds between checkpoints
+  std::filesystem::path output;       // the HDF5 result file (the .xmf goes beside it)
+  int threads = 0;                    // OpenMP threads for this run; 0: leave as is
+  std::filesystem::path checkpoint;   // empty: no checkpoints
+  double checkpoint_interval_s = 60;  // wall-clock seconds between checkpoints
+  // Velocity at t = 0 of fluid and elastic particles (default: rest), from the particle's body
+  // index (-1 for fluid) and position; clamped solid particles stay at rest. Not applied on
+  // resume. For initial conditions the scene format has no field for, such as the oscillating
+  // plate's bending mode (tests/validation/oscillating_plate).
+  std::function<Vec2(int body, const Vec2& x)> initial_velocity;
 };
 
 struct RunLimits {

@@ -9,6 +9,7 @@
 #include "mitralsph/neighbors/cell_list.hpp"
 #include "mitralsph/neighbors/neighbor_list.hpp"
 #include "mitralsph/particles/particle_set.hpp"
+#include "mitralsph/particles/solid_state.hpp"
 #include "mitralsph/scene/scene.hpp"
 #include "mitralsph/sim/particle_builder.hpp"
 
@@ -29,6 +30,7 @@ struct World {
 
   // Evolving state (checkpointed).
   ParticleSet ps;
+  SolidState solid;  // elastic particles' stress and reference state; empty without any
   ParticleId next_id = 0;
   Real t = 0;
   long step = 0;
@@ -38,6 +40,10 @@ struct World {
   NeighborList nl;
   bool layout_unchanged = false;  // same real particles in the same order as last step
   ParticleId layout_signature_ = -1;
+
+  // Sizes `solid` for the elastic particles of ps (reference state = now, zero stress, clamp
+  // from each body's clamp shape); leaves it empty when there are none.
+  void initSolidState();
 
   Real eta2() const { return 0.01 * disc.h * disc.h; }  // Eq. 13: eta = 0.1 h
   Real W0() const {

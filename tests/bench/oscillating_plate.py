@@ -1,0 +1,66 @@
+#!/usr/bin/python3
+"""Oscillating elastic plate: period convergence over H/dx (Gray, Monaghan & Swift 2001).
+
+Runs the validation test `OscillatingPlate.(DISABLED_)PeriodAndDecayMatchThinPlateTheory` (its scene and
+initial bending-mode velocity live in tests/validation/oscillating_plate/) at H/dx = 5, 10, 20
+through MITRALSPH_PLATE_H_OVER_DX, reads the PLATE_RESULT line it prints (period, decay per
+period, amplitude, particles, steps, wall time) and tabulates the period's error against the
+thin-plate value T = 0.2541 s with its observed order.
+
+A benchmark, not a test: it never fails on a number (a resolution outside the test's 3%
+tolerance still reports its period). See tests/bench/README.md.
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+T_THEORY = 0.2541
+
+
+def run(exe, res, threads):
+    env = dict(os.environ, MITRALSPH_PLATE_H_OVER_DX=str(res), MITRALSPH_TEST_THREADS=str(threads))
+    p = subprocess.run([exe, "--gtest_also_run_disabled_tests",
+                        "--gtest_filter=OscillatingPlate.*PeriodAndDecayMatchThinPlateTheory"],
+                       env=env, capture_output=True, text=True)
+    m = re.search(r"PLATE_RESULT (\{.*\})", p.stdout)
+    if not m:
+        sys.exit(f"H/dx = {res}: no PLATE_RESULT line\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
+    return json.loads(m.group(1))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--resolutions", type=int, nargs="+", default=[5, 10, 20])
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "tests", "mitralsph_validation_tests"))
+    ap.add_argument("--threads", type=int, default=1)
+    a = ap.parse_args()
+    rows = [run(a.exe, r, a.threads) for r in a.resolutions]
+    print(f"{'H/dx':>5} {'particles':>9} {'steps':>7} {'wall s':>7} {'period s':>9} "
+          f"{'error':>8} {'decay/T':>8} {'amplitude m':>11} {'min d/dx':>8}")
+    for r in rows:
+        print(f"{r['h_over_dx']:>5} {r['particles']:>9} {r['steps']:>7} {r['wall_s']:>7.1f} "
+              f"{r['period']:>9.4f} {100 * r['period_error']:>7.2f}% "
+              f"{100 * r['decay_per_period']:>7.2f}% {r['amplitude']:>11.4f} "
+              f"{r['min_pair_distance_dx']:>8.2f}")
+    orders = []
+    for r0, r1 in zip(rows, rows[1:]):
+        e0, e1 = abs(r0["period_error"]), abs(r1["period_error"])
+        if e0 > 0 and e1 > 0:
+            orders.append(math.log(e0 / e1) / math.log(r1["h_over_dx"] / r0["h_over_dx"]))
+    print("observed order of the period error between neighbouring resolutions:",
+          ", ".join(f"{o:.2f}" for o in orders) or "n/a")
+    os.makedirs(os.path.join(HERE, "results"), exist_ok=True)
+    with open(os.path.join(HERE, "results", "oscillating_plate.json"), "w") as f:
+        json.dump({"theory_period": T_THEORY, "runs": rows, "orders": orders,
+                   "threads": a.threads, "machine": platform.platform()}, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()

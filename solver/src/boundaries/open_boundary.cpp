@@ -98,7 +98,7 @@ void OpenBoundary::prepare(ParticleSet& ps, Real t) {
 }
 
 void OpenBoundary::exchange(ParticleSet& ps, Real dt, std::vector<char>& remove,
-                            std::vector<Vec2>& spawned) {
+                            std::vector<Spawn>& spawned) {
   const Real d = depth();
   for (Index i = 0; i < ps.n_real; ++i) {
     const Real xi = frame_.xi(ps.x[i]);
@@ -117,7 +117,9 @@ void OpenBoundary::exchange(ParticleSet& ps, Real dt, std::vector<char>& remove,
   }
   // Refill each row from the back: while the deepest buffer particle of a row (converted
   // fluid included, wherever it sits) is a spacing or more inside the far edge, a new one goes
-  // one spacing behind it. Receding rows lose particles through the far edge instead.
+  // one spacing behind it. Rows flowing out only drain: their particles leave through the far
+  // edge, and refilling a row that drained empty would drop particles onto the converted
+  // fluid that sits between rows.
   deepest_.assign(rows_, 0.5 * lattice_.dn);  // an empty row fills from the side's line
   for (Index i = 0; i < ps.n_real; ++i) {
     if (ps.kind[i] != kind_ || remove[i]) continue;
@@ -125,8 +127,9 @@ void OpenBoundary::exchange(ParticleSet& ps, Real dt, std::vector<char>& remove,
     deepest_[r] = std::min(deepest_[r], frame_.xi(ps.x[i]));
   }
   for (int r = 0; r < rows_; ++r) {
+    if (row_speed_[r] <= 0) continue;  // outflow through this side: the strip only drains
     for (Real xi = deepest_[r] - lattice_.dn; xi >= -d; xi -= lattice_.dn)
-      spawned.push_back(frame_.point(xi, (r + 0.5) * lattice_.dt));
+      spawned.push_back({frame_.point(xi, (r + 0.5) * lattice_.dt), row_speed_[r] * frame_.n});
   }
   (void)dt;
 }

@@ -97,8 +97,8 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   for (OpenBoundary& ob : w.open) {
     spawned_.clear();
     ob.exchange(ps, dt, remove_, spawned_);
-    for (const Vec2& x : spawned_) {
-      ps.add(ob.kind(), x, Vec2::Zero(), w.disc.mass, rho0_, w.next_id++);
+    for (const OpenBoundary::Spawn& sp : spawned_) {
+      ps.add(ob.kind(), sp.x, sp.v, w.disc.mass, rho0_, w.next_id++);
       remove_.push_back(0);
     }
   }

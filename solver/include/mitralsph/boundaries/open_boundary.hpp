@@ -43,9 +43,14 @@ class OpenBoundary {
   void prepare(ParticleSet& ps, Real t);
   // The normal acceleration of the inlet's buffer at t (for pressure extrapolation).
   Vec2 acceleration(const Vec2& x, Real t) const;
+  // A new buffer particle: where, and its row's velocity (it moves with the row from its
+  // first step on, or the row's spacing would open by half a step's travel).
+  struct Spawn {
+    Vec2 x, v;
+  };
   // Converts, removes and spawns after particles have moved by dt. Marks removals in
   // `remove` (size n_real) and appends spawned particles to `spawned`.
-  void exchange(ParticleSet& ps, Real dt, std::vector<char>& remove, std::vector<Vec2>& spawned);
+  void exchange(ParticleSet& ps, Real dt, std::vector<char>& remove, std::vector<Spawn>& spawned);
   // The prescribed normal velocity at eta (inlet only).
   Real inletSpeed(Real eta, Real t) const;
 

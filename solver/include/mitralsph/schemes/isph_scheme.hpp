@@ -29,7 +29,7 @@ class IsphScheme {
   std::vector<Vec2> visc_, u_star_, u_old_, dp_, u_xsph_, accel_, shift_;
   std::vector<Real> drho_, dirichlet_;
   std::vector<char> remove_;
-  std::vector<Vec2> spawned_;
+  std::vector<OpenBoundary::Spawn> spawned_;
 };
 
 }  // namespace mitralsph

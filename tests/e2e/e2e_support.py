@@ -197,7 +197,7 @@ def read_sse(port, path, headers=None, timeout=120, stop=None):
     try:
         while time.monotonic() < deadline:
             try:
-                raw = r.fp.readline()
+                raw = r.readline()  # decodes the chunked framing
             except (socket.timeout, TimeoutError):
                 break
             if not raw:

@@ -91,10 +91,12 @@ def test_sigterm_puts_running_jobs_back_in_the_queue(tmp_path):
     time.sleep(0.3)
     t0 = time.monotonic()
     assert server.stop(timeout=30) == 0
+    took = time.monotonic() - t0
+    print(f"graceful stop took {took:.2f} s")
+    assert took < 5, "the shutdown waited out its grace period: something stayed open"
     watcher.join(5)
     assert not watcher.is_alive(), "the event stream did not end on shutdown"
     assert any(e["event"] == "progress" for e in stream["events"])
-    print(f"graceful stop took {time.monotonic() - t0:.2f} s")
     assert (data / "jobs" / job["id"] / "checkpoint.h5").exists(), \
         "a stopped run leaves its checkpoint"
 

@@ -1,6 +1,7 @@
 #include "app/server_app.hpp"
 
 #include <algorithm>
+#include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <chrono>
@@ -104,6 +105,9 @@ int runServer(const Options& o) {
   });
 
   executor.start(service);
+  // Keeps run() going while all the work in flight sits on the handler pool (an event stream
+  // between two reads of the store, once the acceptor has closed).
+  auto keep_running = boost::asio::make_work_guard(ioc);
   std::vector<std::jthread> io_threads;
   for (int i = 0; i < o.io_threads; ++i) io_threads.emplace_back([&ioc] { ioc.run(); });
 
@@ -121,6 +125,7 @@ int runServer(const Options& o) {
   while ((server.activeRequests() > 0 || server.activeStreams() > 0) &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  keep_running.reset();
   ioc.stop();
   io_threads.clear();
   server.joinHandlers();

@@ -41,9 +41,14 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
     val[0] = 0;
     double rhs = 0;
     const Real fixed = (*in.dirichlet)[i];
-    if (!std::isnan(fixed) || (pinned_ && i == pin)) {
+    if (pinned_ && i == pin) {
+      // The pinned row's own equation is dropped; its source still counts for consistency.
       val[0] = 1;
-      rhs = std::isnan(fixed) ? 0 : fixed;
+      rhs = 0;
+      pin_source_ = -(in.relaxation * (in.rho0 - ps.rho[i]) - in.dt * (*in.drho)[i]) * inv_dt2;
+    } else if (!std::isnan(fixed)) {
+      val[0] = 1;
+      rhs = fixed;
     } else if (ps.kind[i] == Kind::fluid) {
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
@@ -91,14 +96,16 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   }
   // A pinned system is singular (pure Neumann); its source must sum to zero over the fluid
   // or the imbalance lands as a point source on the pinned particle.
+  // (For a symmetric operator the consistent source sums to zero over all fluid rows, the
+  // pinned one's included; the mean is then zero and nothing changes.)
   if (pinned_) {
-    double mean = 0;
-    long cnt = 0;
+    double mean = pin_source_;
+    long cnt = 1;
     for (Index i = 0; i < n; ++i)
       if (ps.kind[i] == Kind::fluid && i != pin) mean += b_[i], ++cnt;
-    if (cnt > 0)
-      for (Index i = 0; i < n; ++i)
-        if (ps.kind[i] == Kind::fluid && i != pin) b_[i] -= mean / cnt;
+    mean /= cnt;
+    for (Index i = 0; i < n; ++i)
+      if (ps.kind[i] == Kind::fluid && i != pin) b_[i] -= mean;
   }
   // Compact rows into CSR.
   int nnz = 0;

@@ -60,14 +60,16 @@ TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
     const double flux_err = std::abs(q - q_in) / peak;
     worst_count = std::max(worst_count, count_err);
     worst_flux = std::max(worst_flux, flux_err);
-    std::printf("  t = %.2f s  fluid %ld (%+.2f%%)  Q_mid = %+.4e  Q_in = %+.4e m^2/s  "
-                "|dQ|/Q_peak = %.3f\n",
-                fa.info.time, n, 100.0 * (n - n0) / n0, q, q_in, flux_err);
+    std::printf(
+        "  t = %.2f s  fluid %ld (%+.2f%%)  Q_mid = %+.4e  Q_in = %+.4e m^2/s  "
+        "|dQ|/Q_peak = %.3f\n",
+        fa.info.time, n, 100.0 * (n - n0) / n0, q, q_in, flux_err);
     EXPECT_LT(count_err, 0.01) << "fluid count drifted at t = " << fa.info.time;
   }
-  std::printf("[open channel] max fluid-count change %.3f%%, max flux mismatch %.1f%% of peak "
-              "(issue 2 asks for 1%%; not yet met, see the issue notes)\n",
-              100 * worst_count, 100 * worst_flux);
+  std::printf(
+      "[open channel] max fluid-count change %.3f%%, max flux mismatch %.1f%% of peak "
+      "(issue 2 asks for 1%%; not yet met, see the issue notes)\n",
+      100 * worst_count, 100 * worst_flux);
   std::error_code ec;
   fs::remove(out, ec);
   fs::remove(xdmfPathFor(out), ec);

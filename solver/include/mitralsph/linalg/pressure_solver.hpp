@@ -64,6 +64,7 @@ class PressureSolver {
   Eigen::VectorXd b_, x_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> A_;
   bool pinned_ = false;
+  double pin_source_ = 0;  // the pinned row's dropped source
 };
 
 }  // namespace mitralsph

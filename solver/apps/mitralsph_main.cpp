@@ -119,6 +119,13 @@ int check(int argc, char** argv) {
   out["estimate"] = {{"particles", e.particles},         {"fluid_particles", e.fluid_particles},
                      {"memory_bytes", e.memory_bytes},   {"smoothing_length", e.h},
                      {"first_time_step", e.dt_estimate}, {"steps_estimate", e.steps_estimate}};
+  out["runnable"] = true;
+  try {
+    checkRunnable(scene);
+  } catch (const SceneError& e) {
+    out["runnable"] = false;
+    for (const auto& p : e.problems()) out["not_runnable"].push_back(p.toJson());
+  }
   std::cout << out.dump(2) << "\n";
   return 0;
 }

@@ -170,3 +170,14 @@ def test_every_documented_route_exists(client, openapi):
             assert r.status != 405, (method, template, r)
             if r.status == 404:
                 assert "No route" not in r.json()["detail"], (method, template, r)
+
+
+def test_submit_refuses_a_valid_scene_the_solver_cannot_run_yet(client, openapi):
+    # The default scene (the paper's case with its elastic leaflet) is valid, but the
+    # fluid-structure coupling has not landed: the submit is refused, nothing is queued.
+    before = client.get("/v1/jobs").json()["jobs"]
+    r = client.post("/v1/jobs", {"scene": {}})
+    p = assert_problem(r, 422, pointer="/scene/bodies/0/kind")
+    openapi.check("POST", "/v1/jobs", r)
+    assert any(e.get("rule") == "not_supported" for e in p["errors"]), p
+    assert client.get("/v1/jobs").json()["jobs"] == before

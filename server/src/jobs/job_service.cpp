@@ -35,9 +35,12 @@ struct CheckedScene {
   SceneEstimate estimate;
 };
 
-CheckedScene checkSceneOrThrow(const json& patch, const std::string& prefix) {
+// `for_run`: also refuse valid scenes the solver cannot run yet, so nothing is queued that
+// would only fail (a check of a scene reports validity alone).
+CheckedScene checkSceneOrThrow(const json& patch, const std::string& prefix, bool for_run) {
   try {
     CheckedScene c{loadScene(patch), {}};
+    if (for_run) checkRunnable(c.scene);
     c.estimate = estimateScene(c.scene);
     return c;
   } catch (const SceneError& e) {
@@ -76,7 +79,7 @@ SubmitResult JobService::submit(const json& body, const std::optional<std::strin
     throw ServiceError(ErrorKind::unavailable,
                        "The server is shutting down and takes no new jobs; retry shortly.");
   const JobRequest request = parseJobRequest(body);
-  const CheckedScene checked = checkSceneOrThrow(request.scene, "/scene");
+  const CheckedScene checked = checkSceneOrThrow(request.scene, "/scene", true);
 
   double cap_mb = config_.max_job_memory_mb;
   if (request.limits.memory_mb > 0) cap_mb = std::min(cap_mb, request.limits.memory_mb);
@@ -123,7 +126,7 @@ json JobService::checkScene(const json& scene) const {
   if (!scene.is_object())
     throw ServiceError(ErrorKind::invalid_scene, "The scene must be a JSON object.",
                        {{"", "", "type", "expected an object"}});
-  const CheckedScene c = checkSceneOrThrow(scene, "");
+  const CheckedScene c = checkSceneOrThrow(scene, "", false);
   const double mb = c.estimate.memory_bytes / (1024.0 * 1024.0);
   return {{"scene", c.scene.source},
           {"particles", c.estimate.particles},

@@ -31,6 +31,16 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   }
   pinned_ = !has_dirichlet && pin >= 0;
   const Real inv_dt2 = 1 / (in.rho0 * in.dt * in.dt);
+  // The density error's mean over the fluid is left out of the source: particle disorder
+  // biases the summation density slightly low everywhere, and correcting that bias every step
+  // squeezes the whole column against a rigid inlet, which then rings (the channel's
+  // mid-section velocity swung by 5-10% around the inflow). The fluid's volume is set by the
+  // particles the boundaries let in and out; the projection keeps only the local errors.
+  double bias = 0;
+  long n_fluid = 0;
+  for (Index i = 0; i < n; ++i)
+    if (ps.kind[i] == Kind::fluid) bias += in.rho0 - ps.rho[i], ++n_fluid;
+  bias = n_fluid > 0 && in.remove_density_bias ? bias / n_fluid : 0;
 
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (Index i = 0; i < n; ++i) {
@@ -45,7 +55,8 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
       // The pinned row's own equation is dropped; its source still counts for consistency.
       val[0] = 1;
       rhs = 0;
-      pin_source_ = -(in.relaxation * (in.rho0 - ps.rho[i]) - in.dt * (*in.drho)[i]) * inv_dt2;
+      pin_source_ =
+          -(in.relaxation * (in.rho0 - ps.rho[i] - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
     } else if (!std::isnan(fixed)) {
       val[0] = 1;
       rhs = fixed;
@@ -61,7 +72,7 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
       }
       // (rho0 - rho*) / (rho0 dt^2) with rho* = rho + dt Drho*/Dt (Eq. 19), the density
       // error's share weighted by the relaxation (1: the paper's density-invariant source).
-      rhs = -(in.relaxation * (in.rho0 - ps.rho[i]) - in.dt * (*in.drho)[i]) * inv_dt2;
+      rhs = -(in.relaxation * (in.rho0 - ps.rho[i] - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
     } else {
       // Extrapolation row (walls, inlet buffer).
       const Vec2 ga = in.g - (*in.accel)[i];

@@ -20,7 +20,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-void refuseUnsupported(const Scene& scene) {
+}  // namespace
+
+void checkRunnable(const Scene& scene) {
   std::vector<SceneProblem> problems;
   bool any_elastic = false;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
@@ -38,6 +40,8 @@ void refuseUnsupported(const Scene& scene) {
   if (!problems.empty()) throw SceneError(std::move(problems));
 }
 
+namespace {
+
 Real frameTime(const Scene& s, int k) {
   return std::min(s.time.end, k * s.time.output_interval);
 }
@@ -46,7 +50,7 @@ Real frameTime(const Scene& s, int k) {
 
 Simulation::Simulation(const Scene& scene, RunOptions options)
     : options_(std::move(options)), scene_(scene) {
-  refuseUnsupported(scene);
+  checkRunnable(scene);
   state_ = std::make_unique<SimulationState>(scene, buildParticles(scene));
   if (options_.initial_velocity) {
     World& w = state_->world;

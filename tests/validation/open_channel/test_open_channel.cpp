@@ -45,15 +45,20 @@ TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
   double worst_count = 0, worst_flux = 0;
   for (const FrameInfo& f : obs.frames) {
     const FrameArrays fa = readFrame(out, f.index, {"position", "velocity", "density", "kind"});
+    // Flow rate = height times the volume-weighted mean of u over the slab's particles
+    // (V = m / rho); dividing by the particles' volume rather than the slab's keeps the count of
+    // particles that happen to sit in the slab out of the measurement.
     long n = 0;
-    double q = 0;
+    double uv = 0, vol = 0;
     for (std::size_t i = 0; i < fa.kind.size(); ++i) {
       if (fa.kind[i] != static_cast<std::int32_t>(Kind::fluid)) continue;
       ++n;
-      if (std::abs(fa.position[2 * i] - L / 2) < slab / 2)
-        q += fa.velocity[2 * i] * (rho0 * dx * dx / fa.density[i]);  // u V
+      if (std::abs(fa.position[2 * i] - L / 2) >= slab / 2) continue;
+      const double V = rho0 * dx * dx / fa.density[i];
+      uv += fa.velocity[2 * i] * V;
+      vol += V;
     }
-    q /= slab;
+    const double q = H * uv / vol;
     if (n0 < 0) n0 = n;
     const double q_in = A * std::sin(2 * std::numbers::pi * fa.info.time / T) * H;
     const double count_err = std::abs(double(n - n0)) / n0;

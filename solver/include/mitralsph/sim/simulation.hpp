@@ -65,12 +65,12 @@ class RunObserver {
 };
 
 struct SceneEstimate {
-  long particles = 0;        // all real particles at t = 0
+  long particles = 0;  // all real particles at t = 0
   long fluid_particles = 0;
-  double memory_bytes = 0;   // estimated peak memory of a run
-  Real h = 0;                // smoothing length
-  Real dt_estimate = 0;      // first time step
-  long steps_estimate = 0;   // steps to time.end at that step
+  double memory_bytes = 0;  // estimated peak memory of a run
+  Real h = 0;               // smoothing length
+  Real dt_estimate = 0;     // first time step
+  long steps_estimate = 0;  // steps to time.end at that step
 };
 
 class SimulationState;  // the evolving state, private to the solver
@@ -101,6 +101,10 @@ class Simulation {
   RunOptions options_;
   Scene scene_;
 };
+
+// Throws SceneError (pointer, rule "not_supported") for a valid scene that this solver version
+// cannot run yet, e.g. an elastic body in a fluid before the coupling lands.
+void checkRunnable(const Scene& scene);
 
 // Particle counts and memory without running (for `mitralsph check` and submit-time caps).
 SceneEstimate estimateScene(const Scene& scene);

@@ -34,6 +34,15 @@ void checkRunnable(const Scene& scene) {
                           "yet (the fluid-structure coupling is in development); solid-only "
                           "scenes (\"fluid\": null) run, or use \"kind\": \"wall\""});
   }
+  for (std::size_t b = 0; b < scene.bodies.size() && !scene.fluid; ++b) {
+    const Body& body = scene.bodies[b];
+    if (body.kind == Body::Kind::elastic && body.material && body.material->poisson_ratio >= 0.5)
+      problems.push_back({"/bodies/" + std::to_string(b) + "/material/poisson_ratio",
+                          "not_supported",
+                          "an incompressible solid (poisson_ratio 0.5) takes its pressure from "
+                          "the fluid's projection, so it needs a fluid; in a solid-only scene "
+                          "give a compressible material (poisson_ratio < 0.5, e.g. 0.49)"});
+  }
   if (!scene.fluid && !any_elastic)
     problems.push_back({"/fluid", "not_supported",
                         "a solid-only scene (\"fluid\": null) needs at least one elastic body"});
@@ -223,7 +232,13 @@ SceneEstimate estimateScene(const Scene& scene) {
   e.h = b.disc.h;
   World w(scene, std::move(b));
   e.dt_estimate = stableTimeStep(w).dt;
-  if (!scene.fluid) e.dt_estimate = std::min(e.dt_estimate, SolidScheme(w).solidTimeStep(w));
+  // The solid's explicit limit, for scenes the solid scheme can run (see checkRunnable).
+  if (!scene.fluid) {
+    try {
+      e.dt_estimate = std::min(e.dt_estimate, SolidScheme(w).solidTimeStep(w));
+    } catch (const SceneError&) {
+    }
+  }
   e.steps_estimate = static_cast<long>(std::ceil(scene.time.end / e.dt_estimate));
   e.memory_bytes = static_cast<double>(e.particles) * kBytesPerParticleEstimate + 16e6;
   return e;

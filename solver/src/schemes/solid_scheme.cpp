@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mitralsph/scene/scene_json.hpp"
+#include "mitralsph/sim/stability_checks.hpp"
 
 namespace mitralsph {
 
@@ -135,15 +136,7 @@ std::optional<Diagnosis> SolidScheme::checkSolid(const World& w) const {
   d.message = msg.str();
   d.step = w.step;
   d.time = w.t;
-  OffendingParticle o;
-  o.id = ps.id[worst];
-  o.kind = static_cast<int>(ps.kind[worst]);
-  o.position = ps.x[worst];
-  o.velocity = ps.v[worst];
-  o.pressure = ps.p[worst];
-  o.density = ps.rho[worst];
-  o.value = worst_value;
-  d.particles.push_back(o);
+  d.particles.push_back(describeParticle(ps, worst, worst_value));
   return d;
 }
 

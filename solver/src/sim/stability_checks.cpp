@@ -12,18 +12,6 @@ namespace {
 
 constexpr std::size_t kReported = 10;
 
-OffendingParticle describe(const ParticleSet& ps, Index i, Real value) {
-  OffendingParticle o;
-  o.id = ps.id[i];
-  o.kind = static_cast<int>(ps.kind[i]);
-  o.position = ps.x[i];
-  o.velocity = ps.v[i];
-  o.pressure = ps.p[i];
-  o.density = ps.rho[i];
-  o.value = value;
-  return o;
-}
-
 // Keeps the worst few offenders of one check.
 struct Offenders {
   std::vector<std::pair<Real, Index>> list;
@@ -42,12 +30,24 @@ struct Offenders {
     d.step = w.step;
     d.time = w.t;
     for (std::size_t k = 0; k < std::min(kReported, list.size()); ++k)
-      d.particles.push_back(describe(w.ps, list[k].second, values[list[k].second]));
+      d.particles.push_back(describeParticle(w.ps, list[k].second, values[list[k].second]));
     return d;
   }
 };
 
 }  // namespace
+
+OffendingParticle describeParticle(const ParticleSet& ps, Index i, Real value) {
+  OffendingParticle o;
+  o.id = ps.id[i];
+  o.kind = static_cast<int>(ps.kind[i]);
+  o.position = ps.x[i];
+  o.velocity = ps.v[i];
+  o.pressure = ps.p[i];
+  o.density = ps.rho[i];
+  o.value = value;
+  return o;
+}
 
 StabilityLimits stabilityLimits(const World& w, Real dt0) {
   StabilityLimits lim;

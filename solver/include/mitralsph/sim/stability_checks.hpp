@@ -15,6 +15,8 @@ struct StabilityLimits {
 };
 
 StabilityLimits stabilityLimits(const World& w, Real dt0);
+// One particle's state for a diagnosis; `value` is the quantity that broke the limit.
+OffendingParticle describeParticle(const ParticleSet& ps, Index i, Real value);
 std::optional<Diagnosis> checkStability(const World& w, Real dt, const StabilityLimits& lim);
 
 }  // namespace mitralsph

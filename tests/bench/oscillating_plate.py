@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Oscillating elastic plate: period convergence over H/dx (Gray, Monaghan & Swift 2001).
 
-Runs the validation test `OscillatingPlate.(DISABLED_)PeriodAndDecayMatchThinPlateTheory` (its scene and
+Runs the validation test `OscillatingPlate.OscillatesRegularlyAndKeepsItsAmplitude` (its scene and
 initial bending-mode velocity live in tests/validation/oscillating_plate/) at H/dx = 5, 10, 20
 through MITRALSPH_PLATE_H_OVER_DX, reads the PLATE_RESULT line it prints (period, decay per
 period, amplitude, particles, steps, wall time) and tabulates the period's error against the
@@ -26,8 +26,7 @@ T_THEORY = 0.2541
 
 def run(exe, res, threads):
     env = dict(os.environ, MITRALSPH_PLATE_H_OVER_DX=str(res), MITRALSPH_TEST_THREADS=str(threads))
-    p = subprocess.run([exe, "--gtest_also_run_disabled_tests",
-                        "--gtest_filter=OscillatingPlate.*PeriodAndDecayMatchThinPlateTheory"],
+    p = subprocess.run([exe, "--gtest_filter=OscillatingPlate.OscillatesRegularlyAndKeepsItsAmplitude"],
                        env=env, capture_output=True, text=True)
     m = re.search(r"PLATE_RESULT (\{.*\})", p.stdout)
     if not m:

@@ -15,9 +15,11 @@
 
 namespace mitralsph {
 
-// Memory per real particle of a run, measured on the paper's channel (tests/bench): particle
-// arrays, images, neighbour list with cached pair quantities, pressure matrix, scratch.
-inline constexpr double kBytesPerParticleEstimate = 2000;
+// Memory per real particle of a run, for estimates before running: peak resident memory on the
+// paper's channel at dx = 0.5 mm (13,259 particles) was 77 MB above the process's baseline,
+// 5.9 KB per particle, most of it the incomplete-LU factors of the pressure matrix (fill
+// factor 4). Issue 6 aims at 2 KB.
+inline constexpr double kBytesPerParticleEstimate = 6000;
 
 struct World {
   World(const Scene& scene, BuiltScene built);

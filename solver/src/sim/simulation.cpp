@@ -89,6 +89,9 @@ void Simulation::writeCheckpoint(const std::filesystem::path& path) const {
   cp.meta["next_frame"] = state_->next_frame;
   cp.meta["dt0"] = state_->dt0;
   writeCheckpointFile(path, cp);
+  // Derived solver state that the checkpoint does not hold is rebuilt from here on in both
+  // the running and any resumed run, so the two stay identical.
+  state_->scheme.pressureSolver().refreshPreconditioner();
 }
 
 Real Simulation::time() const {

@@ -56,14 +56,16 @@ def test_kill_9_then_restart_resumes_from_the_checkpoint(tmp_path):
         assert [(f["index"], f["step"]) for f in ref_frames] == \
                [(f["index"], f["step"]) for f in frames]
         for a, b in zip(ref_frames, frames):
-            assert abs(a["time"] - b["time"]) < 1e-12
+            assert a["time"] == b["time"]
         a = last_frame(client, job["id"], expected - 1)
         b = last_frame(client, ref["id"], expected - 1)
         assert a["id"] == b["id"]
         worst = max(abs(x - y) for pa, pb in zip(a["position"], b["position"])
                     for x, y in zip(pa, pb))
         print(f"resumed vs uninterrupted, last frame: max |dx| = {worst:.3e} m")
-        assert worst <= 1e-12
+        # Periodic checkpoints are taken at steps that rebuild all derived state, so the resumed
+        # run repeats the uninterrupted one bit for bit at the same thread count.
+        assert worst == 0.0
         # The result file is whole and downloadable.
         r = client.get(f"/v1/jobs/{job['id']}/result")
         assert r.status == 200 and r.body[:4] == b"\x89HDF"

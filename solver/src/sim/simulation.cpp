@@ -89,9 +89,6 @@ void Simulation::writeCheckpoint(const std::filesystem::path& path) const {
   cp.meta["next_frame"] = state_->next_frame;
   cp.meta["dt0"] = state_->dt0;
   writeCheckpointFile(path, cp);
-  // Derived solver state that the checkpoint does not hold is rebuilt from here on in both
-  // the running and any resumed run, so the two stay identical.
-  state_->scheme.pressureSolver().refreshPreconditioner();
 }
 
 Real Simulation::time() const {
@@ -215,7 +212,9 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
       emitFrame(rep.body_forces);
     }
     progress(false);
-    if (!options_.checkpoint.empty() &&
+    // Periodic checkpoints wait for a step that rebuilds the particle order and the pressure
+    // preconditioner anyway, so a run resumed from one repeats the uninterrupted run exactly.
+    if (!options_.checkpoint.empty() && w.step % World::kReorderInterval == 0 &&
         Clock::now() - last_checkpoint >
             std::chrono::duration<double>(options_.checkpoint_interval_s)) {
       writeCheckpoint(options_.checkpoint);

@@ -50,9 +50,6 @@ class PressureSolver {
   PressureStats solve(ParticleSet& ps, const NeighborList& nl, const PressureInput& in,
                       bool same_layout);
   std::size_t memoryBytes() const;
-  // The next solve factorises afresh. Called when a checkpoint is written, so a run resumed
-  // from it (which has no factorisation yet) takes the same path as the uninterrupted run.
-  void refreshPreconditioner() { have_preconditioner_ = false; }
 
  private:
   void assemble(const ParticleSet& ps, const NeighborList& nl, const PressureInput& in);

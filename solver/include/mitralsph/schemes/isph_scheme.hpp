@@ -20,7 +20,6 @@ class IsphScheme {
   // on each body (N/m).
   StepReport step(World& w, Real dt, bool want_forces);
   const PressureSolver& pressureSolver() const { return pressure_; }
-  PressureSolver& pressureSolver() { return pressure_; }
   std::size_t scratchBytes() const;
 
  private:

@@ -33,12 +33,11 @@ def attr_str(value):
 
 @pytest.fixture(scope="module")
 def sample(tmp_path_factory):
-    build = os.environ.get("MITRALSPH_BUILD_DIR")
-    if not build:
-        pytest.skip("MITRALSPH_BUILD_DIR is not set (run through ctest)")
+    # ctest sets MITRALSPH_BUILD_DIR; by hand the README's build folder is the default.
+    build = os.environ.get("MITRALSPH_BUILD_DIR") or str(Path(__file__).resolve().parents[2] / "build")
     binary = Path(build) / "tests" / "mitralsph_unit_tests"
     if not binary.exists():
-        pytest.skip(f"{binary} is not built")
+        pytest.fail(f"{binary} is not built")
     out = tmp_path_factory.mktemp("sample")
     env = dict(os.environ, MITRALSPH_SAMPLE_DIR=str(out))
     subprocess.run([str(binary), "--gtest_filter=ResultWriter.WritesSampleFile"], env=env,

@@ -148,7 +148,7 @@ def test_schema_refuses_bad_scenes(validator, name, scene, pointer):
 
 def _check(scene, tmp_path):
     if not CLI.exists():
-        pytest.skip(f"{CLI} not built yet")
+        pytest.fail(f"{CLI} is not built")
     path = tmp_path / "scene.json"
     path.write_text(json.dumps(scene))
     return subprocess.run([str(CLI), "check", str(path)], capture_output=True, text=True, timeout=60)

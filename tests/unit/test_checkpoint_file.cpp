@@ -8,27 +8,14 @@
 #include <limits>
 
 #include "mitralsph/io/checkpoint_file.hpp"
+#include "unit/scratch_dir.hpp"
 
 namespace mitralsph {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory for one test, removed when the test ends.
-struct ScratchDir {
-  explicit ScratchDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("mitralsph_ckpt_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path operator/(const std::string& file) const { return path / file; }
-  fs::path path;
-};
+using testing::ScratchDir;
 
 CheckpointData sample(double scale) {
   CheckpointData d;
@@ -52,7 +39,7 @@ void expectEqual(const CheckpointData& a, const CheckpointData& b) {
 }
 
 TEST(Checkpoint, RoundTripIsExact) {
-  const ScratchDir scratch("roundtrip");
+  const ScratchDir scratch("ckpt_roundtrip");
   const fs::path path = scratch / "ckpt.h5";
   const CheckpointData d = sample(1.0);
   writeCheckpointFile(path, d);
@@ -61,7 +48,7 @@ TEST(Checkpoint, RoundTripIsExact) {
 }
 
 TEST(Checkpoint, RewriteReplacesTheOldFile) {
-  const ScratchDir scratch("rewrite");
+  const ScratchDir scratch("ckpt_rewrite");
   const fs::path path = scratch / "ckpt.h5";
   writeCheckpointFile(path, sample(1.0));
   // A stray temporary from a crashed write must not get in the way.
@@ -73,7 +60,7 @@ TEST(Checkpoint, RewriteReplacesTheOldFile) {
 }
 
 TEST(Checkpoint, MissingFileThrowsWithPath) {
-  const ScratchDir scratch("missing");
+  const ScratchDir scratch("ckpt_missing");
   const fs::path path = scratch / "nope.h5";
   try {
     readCheckpointFile(path);
@@ -85,7 +72,7 @@ TEST(Checkpoint, MissingFileThrowsWithPath) {
 }
 
 TEST(Checkpoint, CorruptFileThrowsWithPath) {
-  const ScratchDir scratch("corrupt");
+  const ScratchDir scratch("ckpt_corrupt");
   const fs::path dir = scratch.path;
   const fs::path garbage = dir / "garbage.h5";
   std::ofstream(garbage) << "this is not an HDF5 file";

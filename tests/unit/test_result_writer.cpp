@@ -20,27 +20,14 @@
 #include "mitralsph/io/hdf5_lock.hpp"
 #include "mitralsph/io/result_writer.hpp"
 #include "mitralsph/particles/particle_kind.hpp"
+#include "unit/scratch_dir.hpp"
 
 namespace mitralsph {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory for one test, removed when the test ends.
-struct ScratchDir {
-  explicit ScratchDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("mitralsph_io_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path operator/(const std::string& file) const { return path / file; }
-  fs::path path;
-};
+using testing::ScratchDir;
 
 std::map<std::string, int> allKinds() {
   std::map<std::string, int> kinds;
@@ -144,7 +131,7 @@ std::string slurp(const fs::path& p) {
 // tests/py/test_hdf5_layout.py checks the layout with h5py.
 TEST(ResultWriter, WritesSampleFile) {
   const char* env = std::getenv("MITRALSPH_SAMPLE_DIR");
-  const ScratchDir scratch("sample");
+  const ScratchDir scratch("io_sample");
   const fs::path dir = env != nullptr ? fs::path(env) : scratch.path;
   fs::create_directories(dir);
   const fs::path path = dir / "sample.h5";
@@ -199,7 +186,7 @@ TEST(ResultWriter, DiagnosisJsonHasEveryField) {
 }
 
 TEST(ResultWriter, MissingFrameThrowsOutOfRange) {
-  const ScratchDir scratch("missing");
+  const ScratchDir scratch("io_missing");
   const fs::path path = scratch / "run.h5";
   ResultWriter w(path, sampleScene(), allKinds());
   w.writeFrame(makeFrame(10, 0, false).view());
@@ -210,7 +197,7 @@ TEST(ResultWriter, MissingFrameThrowsOutOfRange) {
 }
 
 TEST(ResultWriter, MismatchedFrameSizesAreRefused) {
-  const ScratchDir scratch("sizes");
+  const ScratchDir scratch("io_sizes");
   const fs::path path = scratch / "run.h5";
   ResultWriter w(path, sampleScene(), allKinds());
   OwnedFrame f = makeFrame(10, 0, false);
@@ -234,7 +221,7 @@ TEST(ResultWriter, UnwritableDirectoryThrowsWithPath) {
 }
 
 TEST(ResultWriter, ReaderThreadReadsWhileWriterAppends) {
-  const ScratchDir scratch("concurrent");
+  const ScratchDir scratch("io_concurrent");
   const fs::path path = scratch / "run.h5";
   constexpr int kFrames = 40, kParticles = 5000;
   std::atomic<bool> done{false};
@@ -267,7 +254,7 @@ TEST(ResultWriter, ReaderThreadReadsWhileWriterAppends) {
 }
 
 TEST(ResultWriter, ReopenDropsLaterFramesAndAppends) {
-  const ScratchDir scratch("reopen");
+  const ScratchDir scratch("io_reopen");
   const fs::path path = scratch / "run.h5";
   {
     ResultWriter w(path, sampleScene(), allKinds());
@@ -324,7 +311,7 @@ void damageFrameHeader(const fs::path& path, int index) {
 }
 
 TEST(ResultWriter, FramesSurviveATornSnapshotsGroup) {
-  const ScratchDir scratch("torn");
+  const ScratchDir scratch("io_torn");
   const fs::path path = scratch / "run.h5";
   {
     ResultWriter w(path, sampleScene(), allKinds());
@@ -351,7 +338,7 @@ TEST(ResultWriter, FramesSurviveATornSnapshotsGroup) {
 }
 
 TEST(ResultWriter, ReopenRebuildsAFileItCannotRepairInPlace) {
-  const ScratchDir scratch("rebuild");
+  const ScratchDir scratch("io_rebuild");
   const fs::path path = scratch / "run.h5";
   const auto writeFour = [&] {
     ResultWriter w(path, sampleScene(), allKinds());
@@ -417,7 +404,7 @@ TEST(ResultWriter, SurvivesSigkillAtRandomMoments) {
   const char* trials_env = std::getenv("MITRALSPH_SIGKILL_TRIALS");
   const int kTrials = trials_env != nullptr ? std::atoi(trials_env) : 24;
   const auto kBudget = std::chrono::seconds(trials_env != nullptr ? 100000 : 25);
-  const ScratchDir scratch("sigkill");
+  const ScratchDir scratch("io_sigkill");
   const fs::path dir = scratch.path;
   std::mt19937 rng(20240611);
   std::uniform_int_distribution<int> delay_us(0, 250000);

@@ -87,7 +87,8 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
       if (len == 1) val[0] = 1, rhs = 0;  // no fluid in reach: pressure unused
     }
     // Merge duplicate columns (a neighbour and its image, or an image of i itself).
-    std::vector<std::pair<int, double>> e(len);
+    thread_local std::vector<std::pair<int, double>> e;  // per-thread scratch, no allocation
+    e.resize(len);
     for (int q = 0; q < len; ++q) e[q] = {col[q], val[q]};
     std::sort(e.begin() + 1, e.end());
     int w = 1;

@@ -17,6 +17,7 @@ packages=(
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
   python3-venv python3-setuptools python3-jsonschema python3-yaml
   curl
+  chromium chromium-driver
 )
 
 missing=()

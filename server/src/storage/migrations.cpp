@@ -8,7 +8,7 @@ namespace mitralsph::server::storage {
 namespace {
 
 // Append only: a released migration is never edited.
-constexpr std::array<std::string_view, 1> kMigrations = {
+constexpr std::array<std::string_view, 2> kMigrations = {
     R"sql(
 CREATE TABLE jobs (
   seq INTEGER PRIMARY KEY AUTOINCREMENT,
@@ -67,6 +67,26 @@ CREATE TABLE idempotency_keys (
   job_id TEXT NOT NULL,
   created_at TEXT NOT NULL,
   PRIMARY KEY (tenant, key)
+);
+)sql",
+    // Bearer tokens (only a salted hash of each secret) and each tenant's daily usage.
+    R"sql(
+CREATE TABLE tokens (
+  id TEXT PRIMARY KEY,
+  name TEXT NOT NULL,
+  role TEXT NOT NULL,
+  tenant TEXT NOT NULL,
+  salt TEXT NOT NULL,
+  hash TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  revoked_at TEXT
+);
+CREATE INDEX tokens_name ON tokens(name);
+CREATE TABLE tenant_usage (
+  tenant TEXT NOT NULL,
+  day TEXT NOT NULL,
+  particle_steps REAL NOT NULL DEFAULT 0,
+  PRIMARY KEY (tenant, day)
 );
 )sql",
 };

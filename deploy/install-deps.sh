@@ -13,10 +13,13 @@ packages=(
   libhdf5-dev hdf5-tools
   libsqlite3-dev sqlite3
   libboost1.81-dev
+  libssl-dev openssl
+  clang libclang-rt-14-dev libomp-14-dev
   libgtest-dev libgmock-dev googletest
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
-  python3-venv python3-setuptools python3-jsonschema python3-yaml
+  python3-venv python3-setuptools python3-wheel python3-jsonschema python3-yaml
   curl
+  slurm-wlm munge
   chromium chromium-driver
 )
 

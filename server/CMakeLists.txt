@@ -1,6 +1,8 @@
 # mitralsph-server: the simulation service around the solver library.
 find_package(Boost 1.81 REQUIRED)
 find_package(SQLite3 REQUIRED)
+# Token hashing and HTTPS.
+find_package(OpenSSL REQUIRED)
 
 file(GLOB_RECURSE SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
@@ -9,7 +11,8 @@ list(REMOVE_ITEM SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 add_library(mitralsph_server_core STATIC ${SERVER_SOURCES})
 target_include_directories(mitralsph_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mitralsph_server_core PUBLIC mitralsph_solver Boost::headers
-                                                   SQLite::SQLite3 Threads::Threads)
+                                                   SQLite::SQLite3 OpenSSL::SSL OpenSSL::Crypto
+                                                   Threads::Threads)
 target_compile_definitions(mitralsph_server_core PUBLIC BOOST_ASIO_NO_DEPRECATED
                                                         BOOST_BEAST_USE_STD_STRING_VIEW)
 target_compile_options(mitralsph_server_core PRIVATE -Wall -Wextra)

@@ -44,6 +44,12 @@ Mapping mappingFor(ErrorKind k) {
       return {429, "too-many-requests", "Too many requests"};
     case ErrorKind::unavailable:
       return {503, "unavailable", "Service unavailable"};
+    case ErrorKind::quota_exceeded:
+      return {429, "quota-exceeded", "Quota exceeded"};
+    case ErrorKind::unauthenticated:
+      return {401, "unauthenticated", "Authentication required"};
+    case ErrorKind::forbidden:
+      return {403, "forbidden", "Not allowed for this token's role"};
   }
   return {500, "internal", "Internal error"};
 }
@@ -85,6 +91,10 @@ http::Response problemResponse(std::exception_ptr error, const http::Request& re
     auto r = problem(m.status, m.slug, m.title, e.what(), request, extra);
     if (e.kind() == ErrorKind::unavailable) r.headers.set("Retry-After", "5");
     if (e.kind() == ErrorKind::too_many_requests) r.headers.set("Retry-After", "2");
+    if (e.kind() == ErrorKind::quota_exceeded)
+      r.headers.set("Retry-After", std::to_string(e.extra().value("retry_after_s", 60L)));
+    if (e.kind() == ErrorKind::unauthenticated)
+      r.headers.set("WWW-Authenticate", e.extra().value("www_authenticate", "Bearer"));
     if (e.kind() == ErrorKind::range_not_satisfiable && e.extra().contains("size"))
       r.headers.set("Content-Range",
                     "bytes */" + std::to_string(e.extra()["size"].get<std::uint64_t>()));

@@ -19,6 +19,9 @@ enum class ErrorKind {
   range_not_satisfiable,  // a Range outside the result file (extra: size)
   unavailable,            // shutting down
   too_many_requests,      // a capacity limit is reached; retry later
+  quota_exceeded,         // a tenant quota is used up (extra: quota, retry_after_s)
+  unauthenticated,        // no valid bearer token
+  forbidden,              // the token's role does not allow this
 };
 
 struct FieldProblem {

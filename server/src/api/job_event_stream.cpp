@@ -29,6 +29,7 @@ void JobEventStream::close() {
     subscription_->setWake(nullptr);
     subscription_.reset();
   }
+  slot_.reset();
 }
 
 std::string JobEventStream::format(const jobs::JobEvent& e) {

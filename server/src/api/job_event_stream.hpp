@@ -20,6 +20,8 @@ class JobEventStream : public http::EventStream {
   void setWake(std::function<void()> wake) override;
   void close() override;
   std::string heartbeat() const override;
+  // Keeps `slot` (the tenant's event-stream slot) until the stream closes.
+  void holdWhileOpen(std::shared_ptr<void> slot) { slot_ = std::move(slot); }
 
  private:
   std::string format(const jobs::JobEvent& e);
@@ -32,6 +34,7 @@ class JobEventStream : public http::EventStream {
   bool first_ = true;
   bool done_ = false;
   std::shared_ptr<jobs::EventHub::Subscription> subscription_;
+  std::shared_ptr<void> slot_;
 };
 
 }  // namespace mitralsph::server::api

@@ -8,13 +8,17 @@
 namespace mitralsph::server::http {
 
 namespace net = boost::asio;
+namespace beast = boost::beast;
 using tcp = net::ip::tcp;
 
 HttpServer::HttpServer(net::io_context& ioc, const Router& router, HttpLimits limits,
-                       RequestMetrics& metrics, ErrorMapper map_error)
+                       RequestMetrics& metrics, ErrorMapper map_error,
+                       std::shared_ptr<net::ssl::context> tls)
     : ioc_(ioc),
       state_(std::make_shared<ConnectionState>(router, limits, metrics, std::move(map_error))),
-      acceptor_(net::make_strand(ioc)) {}
+      acceptor_(net::make_strand(ioc)) {
+  state_->tls = std::move(tls);
+}
 
 HttpServer::~HttpServer() = default;
 
@@ -34,9 +38,29 @@ void HttpServer::accept() {
         if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
         if (!ec) {
           socket.set_option(tcp::no_delay(true), ec);
-          const bool overloaded =
-              state_->connections >= static_cast<long>(state_->limits.max_connections);
-          std::make_shared<Session>(std::move(socket), state_, overloaded)->run();
+          boost::system::error_code addr_ec;
+          const auto remote = socket.remote_endpoint(addr_ec);
+          const std::string address = addr_ec ? std::string() : remote.address().to_string();
+          std::optional<ProtocolError> refusal;
+          if (state_->addresses.add(address) >
+              static_cast<long>(state_->limits.max_connections_per_address))
+            refusal = ProtocolError{429, "Too many connections from one address",
+                                    "This address holds the server's maximum of " +
+                                        std::to_string(state_->limits.max_connections_per_address) +
+                                        " connections; close some, or retry shortly.",
+                                    1};
+          else if (state_->connections >= static_cast<long>(state_->limits.max_connections))
+            refusal = ProtocolError{
+                503, "Too many connections",
+                "The server holds its maximum number of connections; retry shortly.", 1};
+          if (state_->tls)
+            std::make_shared<Session<beast::ssl_stream<beast::tcp_stream>>>(
+                state_, address, std::move(refusal), std::move(socket), *state_->tls)
+                ->run();
+          else
+            std::make_shared<Session<beast::tcp_stream>>(state_, address, std::move(refusal),
+                                                         std::move(socket))
+                ->run();
         }
         accept();
       });

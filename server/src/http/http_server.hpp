@@ -12,8 +12,10 @@ namespace mitralsph::server::http {
 
 class HttpServer {
  public:
+  // With `tls` every connection speaks HTTPS (Beast's ssl_stream) with that context.
   HttpServer(boost::asio::io_context& ioc, const Router& router, HttpLimits limits,
-             RequestMetrics& metrics, ErrorMapper map_error);
+             RequestMetrics& metrics, ErrorMapper map_error,
+             std::shared_ptr<boost::asio::ssl::context> tls = nullptr);
   ~HttpServer();
   // Binds and listens; returns the bound endpoint (port 0 picks a free port).
   boost::asio::ip::tcp::endpoint listen(const std::string& address, unsigned short port);

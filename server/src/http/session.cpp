@@ -1,5 +1,6 @@
 #include "http/session.hpp"
 
+#include <algorithm>
 #include <array>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
@@ -22,43 +23,91 @@ void copyHeaders(const Response& from, bhttp::response<Body>& to) {
 
 }  // namespace
 
-Session::Session(net::ip::tcp::socket&& socket, std::shared_ptr<ConnectionState> state,
-                 bool overloaded)
-    : stream_(std::move(socket)),
+template <class Stream>
+template <class... StreamArgs>
+Session<Stream>::Session(std::shared_ptr<ConnectionState> state, std::string address,
+                         std::optional<ProtocolError> refusal, StreamArgs&&... stream_args)
+    : stream_(std::forward<StreamArgs>(stream_args)...),
       state_(std::move(state)),
-      overloaded_(overloaded),
+      address_(std::move(address)),
+      refusal_(std::move(refusal)),
       timer_(stream_.get_executor()) {
   ++state_->connections;
 }
 
-Session::~Session() {
+template <class Stream>
+Session<Stream>::~Session() {
   if (in_request_) --state_->active_requests;
   if (streaming_) --state_->active_streams;
   if (events_) events_->close();
   --state_->connections;
+  state_->addresses.remove(address_);
 }
 
-void Session::run() {
-  net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->readRequest(); });
+template <class Stream>
+void Session<Stream>::run() {
+  net::dispatch(stream_.get_executor(), [self = this->shared_from_this()] {
+    if constexpr (kTls) {
+      // The handshake is part of the headers' time: a client that stalls in it is cut off.
+      self->lowest().expires_after(self->state_->limits.header_timeout);
+      self->stream_.async_handshake(boost::asio::ssl::stream_base::server,
+                                    [self](beast::error_code ec) {
+                                      if (!ec) self->firstRequest();
+                                    });
+    } else {
+      self->firstRequest();
+    }
+  });
 }
 
-void Session::readRequest() {
+// A connection over a cap is answered at once, without waiting for its request: it must not
+// hold a slot for as long as a slow client could take to send headers.
+template <class Stream>
+void Session<Stream>::firstRequest() {
+  if (!refusal_) return readRequest();
+  started_ = std::chrono::steady_clock::now();
+  failRequest(*refusal_);
+}
+
+template <class Stream>
+void Session<Stream>::readRequest() {
   parser_.emplace();
   parser_->body_limit(state_->limits.max_body_bytes);
   parser_->header_limit(static_cast<std::uint32_t>(state_->limits.max_header_bytes));
-  // A slow or silent client loses its connection: the deadline covers the whole request.
-  stream_.expires_after(first_request_ ? state_->limits.read_timeout : state_->limits.idle_timeout);
-  bhttp::async_read(
+  // A slow or silent client loses its connection. A new connection has header_timeout for
+  // its headers and read_timeout for the whole request; a kept-alive one idle_timeout for the
+  // next headers and then read_timeout for the body. The headers are read first, so an
+  // oversized Content-Length is refused (413) before a byte of the body is read.
+  const auto now = std::chrono::steady_clock::now();
+  if (first_request_) {
+    body_deadline_ = now + state_->limits.read_timeout;
+    lowest().expires_at(std::min(now + state_->limits.header_timeout, body_deadline_));
+  } else {
+    lowest().expires_after(state_->limits.idle_timeout);
+  }
+  bhttp::async_read_header(
       stream_, buffer_, *parser_,
-      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->onRead(ec); });
+      [self = this->shared_from_this()](beast::error_code ec, std::size_t) { self->onHeader(ec); });
 }
 
-void Session::onRead(beast::error_code ec) {
+template <class Stream>
+void Session<Stream>::onHeader(beast::error_code ec) {
+  if (ec || parser_->is_done()) return onRead(ec);
+  if (!first_request_)
+    body_deadline_ = std::chrono::steady_clock::now() + state_->limits.read_timeout;
+  lowest().expires_at(body_deadline_);
+  bhttp::async_read(
+      stream_, buffer_, *parser_,
+      [self = this->shared_from_this()](beast::error_code ec, std::size_t) { self->onRead(ec); });
+}
+
+template <class Stream>
+void Session<Stream>::onRead(beast::error_code ec) {
   if (ec == bhttp::error::end_of_stream || ec == net::error::eof ||
       ec == net::error::connection_reset || ec == beast::error::timeout ||
-      ec == net::error::operation_aborted) {
+      ec == net::error::operation_aborted || ec == net::ssl::error::stream_truncated) {
     beast::error_code ignored;
-    stream_.socket().shutdown(net::ip::tcp::socket::shutdown_send, ignored);
+    lowest().socket().shutdown(net::ip::tcp::socket::shutdown_send, ignored);
     return;
   }
   version_ = parser_->get().version();
@@ -86,7 +135,7 @@ void Session::onRead(beast::error_code ec) {
   for (const auto& field : msg) request.headers.add(field.name_string(), field.value());
   request.body = std::move(msg.body());
   beast::error_code addr_ec;
-  const auto remote = stream_.socket().remote_endpoint(addr_ec);
+  const auto remote = lowest().socket().remote_endpoint(addr_ec);
   if (!addr_ec) request.remote_address = remote.address().to_string();
   keep_alive_ = msg.keep_alive();
   head_ = request.method == "HEAD";
@@ -94,22 +143,21 @@ void Session::onRead(beast::error_code ec) {
     return failRequest({400, "Bad request target",
                         "The target must be an absolute path without '..' segments, "
                         "with valid percent-encoding."});
-  if (overloaded_)
-    return failRequest({503, "Too many connections",
-                        "The server holds its maximum number of connections; retry shortly.", 1});
 
   in_request_ = true;
   ++state_->active_requests;
   // Handlers read the store and result files: never on an I/O thread.
-  net::post(state_->pool, [self = shared_from_this(), request = std::move(request)]() mutable {
-    Response response = self->state_->router.handle(std::move(request));
-    net::post(self->stream_.get_executor(), [self, response = std::move(response)]() mutable {
-      self->onResponse(std::move(response));
-    });
-  });
+  net::post(
+      state_->pool, [self = this->shared_from_this(), request = std::move(request)]() mutable {
+        Response response = self->state_->router.handle(std::move(request));
+        net::post(self->stream_.get_executor(), [self, response = std::move(response)]() mutable {
+          self->onResponse(std::move(response));
+        });
+      });
 }
 
-void Session::failRequest(const ProtocolError& error) {
+template <class Stream>
+void Session<Stream>::failRequest(const ProtocolError& error) {
   Request request;
   request.method = method_;
   Response response = state_->map_error(std::make_exception_ptr(error), request);
@@ -120,7 +168,8 @@ void Session::failRequest(const ProtocolError& error) {
   onResponse(std::move(response));
 }
 
-void Session::onResponse(Response response) {
+template <class Stream>
+void Session<Stream>::onResponse(Response response) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   state_->metrics.record(method_, response.route, response.status, seconds);
@@ -130,16 +179,17 @@ void Session::onResponse(Response response) {
   writeText(response, keep_alive);
 }
 
-void Session::writeText(Response& response, bool keep_alive) {
+template <class Stream>
+void Session<Stream>::writeText(Response& response, bool keep_alive) {
   if (head_) {
     auto msg = std::make_shared<bhttp::response<bhttp::empty_body>>(
         static_cast<bhttp::status>(response.status), version_);
     copyHeaders(response, *msg);
     msg->content_length(response.file ? response.file->length : response.body.size());
     msg->keep_alive(keep_alive);
-    stream_.expires_after(state_->limits.write_timeout);
+    lowest().expires_after(state_->limits.write_timeout);
     bhttp::async_write(stream_, *msg,
-                       [self = shared_from_this(), msg, keep_alive](
+                       [self = this->shared_from_this(), msg, keep_alive](
                            beast::error_code ec, std::size_t) { self->onWritten(keep_alive, ec); });
     return;
   }
@@ -149,13 +199,14 @@ void Session::writeText(Response& response, bool keep_alive) {
   msg->body() = std::move(response.body);
   msg->keep_alive(keep_alive);
   msg->prepare_payload();
-  stream_.expires_after(state_->limits.write_timeout);
+  lowest().expires_after(state_->limits.write_timeout);
   bhttp::async_write(stream_, *msg,
-                     [self = shared_from_this(), msg, keep_alive](
+                     [self = this->shared_from_this(), msg, keep_alive](
                          beast::error_code ec, std::size_t) { self->onWritten(keep_alive, ec); });
 }
 
-void Session::writeFile(Response& response, bool keep_alive) {
+template <class Stream>
+void Session<Stream>::writeFile(Response& response, bool keep_alive) {
   if (head_) return writeText(response, keep_alive);
   auto msg = std::make_shared<bhttp::response<FileSliceBody>>(
       static_cast<bhttp::status>(response.status), version_);
@@ -174,24 +225,26 @@ void Session::writeFile(Response& response, bool keep_alive) {
   copyHeaders(response, *msg);
   msg->keep_alive(keep_alive);
   msg->prepare_payload();
-  stream_.expires_after(state_->limits.write_timeout);
+  lowest().expires_after(state_->limits.write_timeout);
   bhttp::async_write(stream_, *msg,
-                     [self = shared_from_this(), msg, keep_alive](
+                     [self = this->shared_from_this(), msg, keep_alive](
                          beast::error_code ec, std::size_t) { self->onWritten(keep_alive, ec); });
 }
 
-void Session::finishRequest() {
+template <class Stream>
+void Session<Stream>::finishRequest() {
   if (in_request_) {
     in_request_ = false;
     --state_->active_requests;
   }
 }
 
-void Session::onWritten(bool keep_alive, beast::error_code ec) {
+template <class Stream>
+void Session<Stream>::onWritten(bool keep_alive, beast::error_code ec) {
   finishRequest();
   if (ec) {
     beast::error_code ignored;
-    stream_.socket().shutdown(net::ip::tcp::socket::shutdown_both, ignored);
+    lowest().socket().shutdown(net::ip::tcp::socket::shutdown_both, ignored);
     return;
   }
   if (!keep_alive) return lingerClose();
@@ -200,18 +253,29 @@ void Session::onWritten(bool keep_alive, beast::error_code ec) {
 
 // Closing with unread request bytes makes the kernel reset the connection, and the client may
 // lose the answer (a 413, say) it has not read yet: read and drop a little first.
-void Session::lingerClose() {
+template <class Stream>
+void Session<Stream>::lingerClose() {
+  if constexpr (kTls) {
+    // close_notify, so the client sees a clean end rather than a truncation.
+    lowest().expires_after(std::chrono::seconds(1));
+    stream_.async_shutdown([self = this->shared_from_this()](beast::error_code) {
+      beast::error_code ignored;
+      self->lowest().socket().shutdown(net::ip::tcp::socket::shutdown_both, ignored);
+    });
+    return;
+  }
   beast::error_code ignored;
-  stream_.socket().shutdown(net::ip::tcp::socket::shutdown_send, ignored);
-  stream_.expires_after(std::chrono::seconds(1));
+  lowest().socket().shutdown(net::ip::tcp::socket::shutdown_send, ignored);
+  lowest().expires_after(std::chrono::seconds(1));
   drainInput(0);
 }
 
-void Session::drainInput(std::size_t drained) {
+template <class Stream>
+void Session<Stream>::drainInput(std::size_t drained) {
   constexpr std::size_t kMaxDrain = 1u << 20;
   if (drained > kMaxDrain) return;
   auto buf = std::make_shared<std::array<char, 16384>>();
-  stream_.async_read_some(net::buffer(*buf), [self = shared_from_this(), buf, drained](
+  stream_.async_read_some(net::buffer(*buf), [self = this->shared_from_this(), buf, drained](
                                                  beast::error_code ec, std::size_t n) {
     if (!ec) self->drainInput(drained + n);
   });
@@ -219,7 +283,8 @@ void Session::drainInput(std::size_t drained) {
 
 // Event streams: the header once (chunked), then one chunk per batch of events, a heartbeat
 // comment while idle, the last chunk when the stream ends. Per-write timeouts only.
-void Session::startStream(Response& response) {
+template <class Stream>
+void Session<Stream>::startStream(Response& response) {
   events_ = response.stream;
   streaming_ = true;
   ++state_->active_streams;
@@ -233,7 +298,7 @@ void Session::startStream(Response& response) {
   msg->keep_alive(false);
   msg->chunked(true);
   auto serializer = std::make_shared<bhttp::response_serializer<bhttp::empty_body>>(*msg);
-  std::weak_ptr<Session> weak = weak_from_this();
+  std::weak_ptr<Session> weak = this->weak_from_this();
   events_->setWake([weak] {
     if (auto self = weak.lock()) {
       net::post(self->stream_.get_executor(), [self] {
@@ -242,18 +307,19 @@ void Session::startStream(Response& response) {
       });
     }
   });
-  stream_.expires_after(state_->limits.write_timeout);
+  lowest().expires_after(state_->limits.write_timeout);
   bhttp::async_write_header(
       stream_, *serializer,
-      [self = shared_from_this(), msg, serializer](beast::error_code ec, std::size_t) {
+      [self = this->shared_from_this(), msg, serializer](beast::error_code ec, std::size_t) {
         if (ec) return self->endStream(false);
         self->pumpStream();
       });
 }
 
-void Session::pumpStream() {
+template <class Stream>
+void Session<Stream>::pumpStream() {
   wake_pending_ = false;
-  net::post(state_->pool, [self = shared_from_this()] {
+  net::post(state_->pool, [self = this->shared_from_this()] {
     auto chunk = self->events_->next();
     net::post(self->stream_.get_executor(), [self, chunk = std::move(chunk)]() mutable {
       self->onChunk(std::move(chunk.text), chunk.done);
@@ -261,34 +327,39 @@ void Session::pumpStream() {
   });
 }
 
-void Session::onChunk(std::string text, bool done) {
+template <class Stream>
+void Session<Stream>::onChunk(std::string text, bool done) {
   if (!text.empty()) return writeChunk(std::move(text), done);
   if (done) return endStream(true);
   waitStream();
 }
 
-void Session::waitStream() {
+template <class Stream>
+void Session<Stream>::waitStream() {
   if (wake_pending_) return pumpStream();
-  stream_.expires_never();
+  lowest().expires_never();
   timer_.expires_after(state_->limits.heartbeat);
-  timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+  timer_.async_wait([self = this->shared_from_this()](beast::error_code ec) {
     if (ec) return self->pumpStream();  // woken: something may be ready
     self->writeChunk(self->events_->heartbeat(), false);
   });
 }
 
-void Session::writeChunk(std::string text, bool done) {
+template <class Stream>
+void Session<Stream>::writeChunk(std::string text, bool done) {
   auto data = std::make_shared<std::string>(std::move(text));
-  stream_.expires_after(state_->limits.write_timeout);
-  net::async_write(stream_, bhttp::make_chunk(net::buffer(*data)),
-                   [self = shared_from_this(), data, done](beast::error_code ec, std::size_t) {
-                     if (ec) return self->endStream(false);
-                     if (done) return self->endStream(true);
-                     self->pumpStream();
-                   });
+  lowest().expires_after(state_->limits.write_timeout);
+  net::async_write(
+      stream_, bhttp::make_chunk(net::buffer(*data)),
+      [self = this->shared_from_this(), data, done](beast::error_code ec, std::size_t) {
+        if (ec) return self->endStream(false);
+        if (done) return self->endStream(true);
+        self->pumpStream();
+      });
 }
 
-void Session::endStream(bool graceful) {
+template <class Stream>
+void Session<Stream>::endStream(bool graceful) {
   if (events_) {
     events_->close();
     events_.reset();
@@ -297,15 +368,25 @@ void Session::endStream(bool graceful) {
     streaming_ = false;
     --state_->active_streams;
   }
-  auto shutdown = [self = shared_from_this()] {
+  auto shutdown = [self = this->shared_from_this()] {
     beast::error_code ignored;
-    self->stream_.socket().shutdown(net::ip::tcp::socket::shutdown_both, ignored);
+    self->lowest().socket().shutdown(net::ip::tcp::socket::shutdown_both, ignored);
   };
   if (!graceful) return shutdown();
-  stream_.expires_after(state_->limits.write_timeout);
+  lowest().expires_after(state_->limits.write_timeout);
   net::async_write(
       stream_, bhttp::make_chunk_last(),
-      [self = shared_from_this(), shutdown](beast::error_code, std::size_t) { shutdown(); });
+      [self = this->shared_from_this(), shutdown](beast::error_code, std::size_t) { shutdown(); });
 }
+
+template class Session<beast::tcp_stream>;
+template Session<beast::tcp_stream>::Session(std::shared_ptr<ConnectionState>, std::string,
+                                             std::optional<ProtocolError>, net::ip::tcp::socket&&);
+template class Session<beast::ssl_stream<beast::tcp_stream>>;
+template Session<beast::ssl_stream<beast::tcp_stream>>::Session(std::shared_ptr<ConnectionState>,
+                                                                std::string,
+                                                                std::optional<ProtocolError>,
+                                                                net::ip::tcp::socket&&,
+                                                                boost::asio::ssl::context&);
 
 }  // namespace mitralsph::server::http

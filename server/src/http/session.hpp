@@ -4,21 +4,33 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <memory>
+#include <optional>
+#include <string>
+#include <type_traits>
 
 #include "http/connection_state.hpp"
 
 namespace mitralsph::server::http {
 
-class Session : public std::enable_shared_from_this<Session> {
+// Stream is beast::tcp_stream (HTTP) or beast::ssl_stream<beast::tcp_stream> (HTTPS).
+template <class Stream>
+class Session : public std::enable_shared_from_this<Session<Stream>> {
  public:
-  Session(boost::asio::ip::tcp::socket&& socket, std::shared_ptr<ConnectionState> state,
-          bool overloaded);
+  // `refusal`: answer with it at once and close (too many connections).
+  template <class... StreamArgs>
+  Session(std::shared_ptr<ConnectionState> state, std::string address,
+          std::optional<ProtocolError> refusal, StreamArgs&&... stream_args);
   ~Session();
   void run();
 
  private:
+  static constexpr bool kTls = !std::is_same_v<Stream, boost::beast::tcp_stream>;
+  boost::beast::tcp_stream& lowest() { return boost::beast::get_lowest_layer(stream_); }
+  void firstRequest();
   void readRequest();
+  void onHeader(boost::beast::error_code ec);
   void onRead(boost::beast::error_code ec);
   void failRequest(const ProtocolError& error);
   void onResponse(Response response);
@@ -36,11 +48,13 @@ class Session : public std::enable_shared_from_this<Session> {
   void writeChunk(std::string text, bool done);
   void endStream(bool graceful);
 
-  boost::beast::tcp_stream stream_;
+  Stream stream_;
   boost::beast::flat_buffer buffer_;
   std::shared_ptr<ConnectionState> state_;
+  std::string address_;
+  std::optional<ProtocolError> refusal_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
-  bool overloaded_ = false;
+  std::chrono::steady_clock::time_point body_deadline_;
   bool first_request_ = true;
   bool in_request_ = false;
 

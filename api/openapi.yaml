@@ -11,6 +11,10 @@ info:
     `hdf5-layout.md`.
 servers:
   - url: http://127.0.0.1:8080
+# Every route but /healthz needs a bearer token when the server runs with --auth required
+# (see components.securitySchemes); with --auth off (loopback only) none is checked.
+security:
+  - bearerAuth: []
 tags:
   - name: jobs
   - name: results
@@ -53,9 +57,12 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Job'}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '415': {$ref: '#/components/responses/BadRequest'}
         '422': {$ref: '#/components/responses/Unprocessable'}
+        '429': {$ref: '#/components/responses/QuotaExceeded'}
         '503': {$ref: '#/components/responses/Unavailable'}
     get:
       tags: [jobs]
@@ -293,6 +300,7 @@ paths:
     get:
       tags: [system]
       operationId: health
+      security: []
       responses:
         '200':
           description: Serving
@@ -304,14 +312,30 @@ paths:
     get:
       tags: [system]
       operationId: metrics
-      summary: Prometheus text format
+      summary: Prometheus text format (an admin token when auth is required)
       responses:
         '200':
           description: Metrics
           content:
             text/plain:
               schema: {type: string}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
 components:
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: |
+        `Authorization: Bearer msph_<id>_<secret>`, a token printed once by
+        `mitralsph-server token create --data DIR --name NAME --role read|submit|admin
+        [--tenant T]` (the store keeps only a salted hash; `token list` and `token revoke`
+        manage them, and a revocation holds from the next request). Roles: `read` may GET
+        (and check scenes), `submit` may also submit, cancel and delete its tenant's jobs and
+        studies, `admin` may do everything, `/metrics` included. Every job and study belongs
+        to the tenant of the token that created it: another tenant gets 404 for it and sees
+        only its own in listings. Any route may answer 401 (no token, an unknown or revoked
+        one; with `WWW-Authenticate: Bearer`) or 403 (the role is too low).
   parameters:
     JobId:
       name: id
@@ -350,6 +374,28 @@ components:
           schema: {$ref: '#/components/schemas/Problem'}
     RangeNotSatisfiable:
       description: The Range lies outside the file (Content-Range gives its size)
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Unauthorized:
+      description: No bearer token, or one that is unknown or revoked
+      headers:
+        WWW-Authenticate: {schema: {type: string}}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Forbidden:
+      description: The token's role does not allow this route (`role`, `required_role`)
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    QuotaExceeded:
+      description: |
+        A tenant quota is used up: `quota` names it (`active_jobs`: queued plus running jobs;
+        `particle_steps_per_day`: the scenes' estimated particle-steps submitted this UTC day),
+        with `limit` and `used`; retry after Retry-After seconds.
+      headers:
+        Retry-After: {schema: {type: integer}}
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}

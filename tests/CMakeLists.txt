@@ -43,3 +43,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
   set_tests_properties(e2e_tests PROPERTIES LABELS e2e TIMEOUT 900
     ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The Slurm executor against a real one-node Slurm cluster that the fixture starts on localhost
+# and stops by pid (slurm-wlm and munge from deploy/install-deps.sh; needs root, as CI runs).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/slurm)
+  add_test(NAME slurm_tests
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/slurm)
+  set_tests_properties(slurm_tests PROPERTIES LABELS e2e TIMEOUT 900
+    ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -13,9 +13,10 @@ constexpr const char* kUsage = R"(usage: mitralsph-server [options]
   --listen ADDRESS            address to listen on (default 127.0.0.1)
   --port N                    port (default 8080; 0 picks a free one and prints it)
   --data DIR                  job store (SQLite) and job files (default ./data)
-  --executor local            where jobs run (default local worker threads)
+  --executor local|slurm      where jobs run (default local worker threads)
   --workers N                 jobs run at once (default 2)
-  --threads-per-job N         solver threads of each job (default: cores / workers)
+  --threads-per-job N         solver threads of each job (default: cores / workers; with
+                              slurm: --cpus-per-task, default 1)
   --max-job-memory-mb MB      refuse scenes estimated above this (default 4096)
   --checkpoint-interval-s S   wall-clock seconds between restart points (default 60)
   --io-threads N              HTTP I/O threads (default 2)
@@ -29,6 +30,17 @@ constexpr const char* kUsage = R"(usage: mitralsph-server [options]
   --shutdown-grace-s S        wait for answers in flight on SIGTERM (default 10)
   --max-connections N         open connections at most (default 512)
   --max-event-streams N       open event streams at most (default 256; then 429)
+
+ with --executor slurm (deploy/README.md; --data must be on storage the nodes share):
+  --slurm-partition NAME      sbatch --partition (default: the cluster's default)
+  --slurm-account NAME        sbatch --account
+  --slurm-extra "OPTS"        more sbatch options, split on spaces (no shell quoting)
+  --slurm-max-running N       this server's jobs in Slurm at once (default 0: no cap)
+  --slurm-poll-s S            squeue and run logs this often (default 2)
+  --slurm-script FILE         batch script that runs its arguments (default: one written
+                              into the data folder; see deploy/slurm/mitralsph-job.sh)
+  --solver-bin FILE           the mitralsph binary as the nodes see it (default: beside
+                              the server binary)
 )";
 
 template <class T>
@@ -75,7 +87,7 @@ std::optional<Options> parseOptions(const std::vector<std::string>& args, std::s
       {"--executor",
        [&](const std::string& v) {
          o.executor = v;
-         return v == "local";
+         return v == "local" || v == "slurm";
        }},
       {"--workers", positive(o.workers)},
       {"--threads-per-job", nonNegative(o.threads_per_job)},
@@ -92,6 +104,33 @@ std::optional<Options> parseOptions(const std::vector<std::string>& args, std::s
       {"--shutdown-grace-s", nonNegative(o.shutdown_grace_s)},
       {"--max-connections", positive(o.max_connections)},
       {"--max-event-streams", positive(o.max_event_streams)},
+      {"--slurm-partition",
+       [&](const std::string& v) {
+         o.slurm_partition = v;
+         return !v.empty();
+       }},
+      {"--slurm-account",
+       [&](const std::string& v) {
+         o.slurm_account = v;
+         return !v.empty();
+       }},
+      {"--slurm-extra",
+       [&](const std::string& v) {
+         o.slurm_extra = v;
+         return true;
+       }},
+      {"--slurm-max-running", nonNegative(o.slurm_max_running)},
+      {"--slurm-poll-s", positive(o.slurm_poll_s)},
+      {"--slurm-script",
+       [&](const std::string& v) {
+         o.slurm_script = v;
+         return !v.empty();
+       }},
+      {"--solver-bin",
+       [&](const std::string& v) {
+         o.solver_bin = v;
+         return !v.empty();
+       }},
   };
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string key = args[i], value;
@@ -116,7 +155,7 @@ std::optional<Options> parseOptions(const std::vector<std::string>& args, std::s
     }
     if (!it->second(value)) {
       message = "bad value '" + value + "' for " + key +
-                (key == "--executor" ? " (only 'local' exists so far)" : "") + "\n";
+                (key == "--executor" ? " (local or slurm)" : "") + "\n";
       return std::nullopt;
     }
   }

@@ -27,6 +27,12 @@ struct Options {
   double shutdown_grace_s = 10;
   int max_connections = 512;
   long max_event_streams = 256;
+  // --executor slurm (deploy/README.md)
+  std::string slurm_partition, slurm_account, slurm_extra;
+  int slurm_max_running = 0;  // 0: no cap
+  double slurm_poll_s = 2;
+  std::filesystem::path slurm_script;  // empty: one written into the data folder
+  std::filesystem::path solver_bin;    // empty: `mitralsph` beside this server
 };
 
 // Parses argv; returns nullopt and fills `message` for --help (ok = true) or an error.

@@ -14,6 +14,7 @@
 
 #include "api/problem_mapping.hpp"
 #include "api/routes.hpp"
+#include "app/executor_setup.hpp"
 #include "http/http_server.hpp"
 #include "jobs/event_hub.hpp"
 #include "jobs/job_service.hpp"
@@ -68,10 +69,13 @@ int runServer(const Options& o) {
   config.max_event_streams = o.max_event_streams;
   jobs::JobService service(*store, storage::JobFiles(o.data), hub, config);
 
-  int threads = o.threads_per_job;
-  if (threads <= 0)
-    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / o.workers);
-  jobs::LocalExecutor executor(o.workers, {threads, o.checkpoint_interval_s});
+  std::string executor_error;
+  const std::unique_ptr<jobs::Executor> executor_owner = makeExecutor(o, executor_error);
+  if (!executor_owner) {
+    std::fprintf(stderr, "mitralsph-server: %s\n", executor_error.c_str());
+    return 1;
+  }
+  jobs::Executor& executor = *executor_owner;
   service.setExecutor(&executor);
 
   http::RequestMetrics metrics;

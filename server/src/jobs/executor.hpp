@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "jobs/job.hpp"
 #include "mitralsph/sim/simulation.hpp"
@@ -20,6 +21,14 @@ struct JobTicket {
   double wall_s_used = 0;  // by earlier attempts
   std::filesystem::path folder, result, checkpoint;
   bool resume = false;  // a checkpoint and a result file from an earlier attempt exist
+};
+
+// A job the store shows queued or running, for an executor whose scheduler keeps the queue.
+struct ActiveJob {
+  JobTicket ticket;
+  JobStatus status = JobStatus::queued;
+  bool cancel_requested = false;
+  long frames = 0;  // frame records so far
 };
 
 struct RunReport {
@@ -41,6 +50,17 @@ class JobLifecycle {
   virtual void reportProgress(const std::string& id, const Progress& p) = 0;
   virtual void reportFrame(const std::string& id, const FrameInfo& f) = 0;
   virtual void reportFinished(const std::string& id, const RunReport& r) = 0;
+
+  // For an executor whose scheduler keeps its own queue (Slurm): a job stays queued in the
+  // store while it waits there, so the executor lists the jobs instead of claiming one.
+  virtual std::vector<ActiveJob> activeJobs() = 0;
+  // The scheduler started the job's run: queued -> running.
+  virtual void reportStarted(const std::string& id) = 0;
+  // The run began afresh (no checkpoint to resume from): frames of earlier attempts go.
+  virtual void reportFreshStart(const std::string& id) = 0;
+  // The scheduler put a running job back in its queue (node failure, preemption, requeue):
+  // running -> queued, without the job being handed out again.
+  virtual void reportRequeued(const std::string& id, const std::string& reason) = 0;
 };
 
 class Executor {

@@ -9,6 +9,7 @@
 #include "jobs/errors.hpp"
 #include "jobs/job_request.hpp"
 #include "jobs/page_token.hpp"
+#include "mitralsph/io/frame_export.hpp"
 #include "mitralsph/scene/scene_json.hpp"
 
 namespace mitralsph::server::jobs {
@@ -202,6 +203,8 @@ Job JobService::cancel(const std::string& id, const std::string& tenant) {
   if (job.status == JobStatus::queued) {
     if (auto c = store_.transition(id, JobStatus::cancelled, {std::nullopt, "cancelled", 0})) {
       publish(c->event);
+      // A scheduler may hold it in its own queue (scancel); local workers hold no queued job.
+      if (executor_) executor_->cancel(id);
       return c->job;
     }
     // A worker took it meanwhile: cancel it running.
@@ -240,6 +243,15 @@ FrameArrays JobService::frame(const std::string& id, const std::string& tenant, 
                             (frames.empty() ? "." : ", numbered from 0."));
   };
   if (!known) throw missing();
+  // A run in another process leaves each frame in a file of its own while it writes the result
+  // (which is not safely readable from here until it is closed); the result once it is.
+  if (const auto file = frameFilePath(files_.frames(id), index); std::filesystem::exists(file)) {
+    try {
+      return readFrame(file, index, fields);
+    } catch (const std::runtime_error&) {
+      // Removed once the job stopped: the result file holds the frame now.
+    }
+  }
   try {
     return readFrame(files_.result(id), index, fields);
   } catch (const std::out_of_range&) {
@@ -282,12 +294,7 @@ LiveStats JobService::stats() {
   return s;
 }
 
-std::optional<JobTicket> JobService::claimNext() {
-  if (draining_) return std::nullopt;
-  auto change = store_.claimNext();
-  if (!change) return std::nullopt;
-  publish(change->event);
-  const Job& job = change->job;
+JobTicket JobService::ticketFor(const Job& job) const {
   JobTicket t;
   t.id = job.id;
   t.scene = job.scene;
@@ -297,6 +304,16 @@ std::optional<JobTicket> JobService::claimNext() {
   t.result = files_.result(job.id);
   t.checkpoint = files_.checkpoint(job.id);
   t.resume = std::filesystem::exists(t.checkpoint) && std::filesystem::exists(t.result);
+  return t;
+}
+
+std::optional<JobTicket> JobService::claimNext() {
+  if (draining_) return std::nullopt;
+  auto change = store_.claimNext();
+  if (!change) return std::nullopt;
+  publish(change->event);
+  const Job& job = change->job;
+  const JobTicket t = ticketFor(job);
   if (!t.resume) store_.clearFrames(job.id);
   {
     std::lock_guard lock(live_mutex_);
@@ -374,6 +391,41 @@ void JobService::reportFinished(const std::string& id, const RunReport& r) {
     std::filesystem::remove(files_.checkpoint(id), ec);
   }
   if (to == JobStatus::queued && executor_) executor_->notifyQueued();
+}
+
+std::vector<ActiveJob> JobService::activeJobs() {
+  std::vector<ActiveJob> out;
+  for (const Job& job : store_.active()) {
+    ActiveJob a;
+    a.ticket = ticketFor(job);
+    a.status = job.status;
+    a.cancel_requested = job.cancel_requested;
+    a.frames = job.frames;
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+void JobService::reportStarted(const std::string& id) {
+  auto c = store_.transition(id, JobStatus::running, {std::nullopt, "started", 0});
+  if (!c) return;
+  publish(c->event);
+  std::lock_guard lock(live_mutex_);
+  live_[id] = Live{};
+  live_[id].particles = c->job.particles;
+}
+
+void JobService::reportFreshStart(const std::string& id) {
+  store_.clearFrames(id);
+}
+
+void JobService::reportRequeued(const std::string& id, const std::string& reason) {
+  {
+    std::lock_guard lock(live_mutex_);
+    live_.erase(id);
+  }
+  if (auto c = store_.transition(id, JobStatus::queued, {std::nullopt, reason, 0}))
+    publish(c->event);
 }
 
 }  // namespace mitralsph::server::jobs

@@ -83,9 +83,14 @@ class JobService : public JobLifecycle {
   void reportProgress(const std::string& id, const Progress& p) override;
   void reportFrame(const std::string& id, const FrameInfo& f) override;
   void reportFinished(const std::string& id, const RunReport& r) override;
+  std::vector<ActiveJob> activeJobs() override;
+  void reportStarted(const std::string& id) override;
+  void reportFreshStart(const std::string& id) override;
+  void reportRequeued(const std::string& id, const std::string& reason) override;
 
  private:
   Job mustGet(const std::string& id, const std::string& tenant);
+  JobTicket ticketFor(const Job& job) const;
   void publish(const JobEvent& e) { hub_.publish(e); }
 
   struct Live {

@@ -1,6 +1,7 @@
 #pragma once
 // Where a job's files live under the data folder: jobs/ID/ID.h5 (the result, named as the
-// result route names it), jobs/ID/ID.xmf (its XDMF sidecar), jobs/ID/checkpoint.h5.
+// result route names it), jobs/ID/ID.xmf (its XDMF sidecar), jobs/ID/checkpoint.h5, and for
+// runs elsewhere jobs/ID/scene.json, jobs/ID/events.ndjson, jobs/ID/frames/NNNNNN.h5.
 #include <filesystem>
 #include <string>
 
@@ -15,6 +16,13 @@ class JobFiles {
   std::filesystem::path checkpoint(const std::string& id) const {
     return folder(id) / "checkpoint.h5";
   }
+  // Written for runs in another process (a cluster node): the scene it reads, its event log
+  // (mitralsph/io/run_log.hpp) and one file per frame (mitralsph/io/frame_export.hpp).
+  std::filesystem::path scene(const std::string& id) const { return folder(id) / "scene.json"; }
+  std::filesystem::path runLog(const std::string& id) const {
+    return folder(id) / "events.ndjson";
+  }
+  std::filesystem::path frames(const std::string& id) const { return folder(id) / "frames"; }
   // Removes the job's folder; false when something could not be removed.
   bool remove(const std::string& id) const;
 

@@ -335,6 +335,22 @@ void JobStore::clearFrames(const std::string& id) {
   s.run();
 }
 
+std::vector<Job> JobStore::active() {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> ids;
+  {
+    auto& s = stmt(
+        "SELECT id FROM jobs WHERE status IN ('queued', 'running') "
+        "ORDER BY priority DESC, seq ASC");
+    Used u{s};
+    while (s.step()) ids.push_back(s.text(0));
+  }
+  std::vector<Job> out;
+  for (const auto& id : ids)
+    if (auto job = getLocked(id)) out.push_back(std::move(*job));
+  return out;
+}
+
 std::vector<Change> JobStore::requeueInterrupted() {
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);

@@ -78,6 +78,9 @@ class JobStore {
   std::optional<jobs::JobEvent> recordFrame(const std::string& id, const jobs::FrameRecord& f);
   bool requestCancel(const std::string& id);
   void clearFrames(const std::string& id);
+  // Every job queued or running, highest priority first, then earliest submission (for an
+  // executor whose scheduler keeps the queue).
+  std::vector<jobs::Job> active();
   // At start: every job left running by a crash goes back to the queue.
   std::vector<Change> requeueInterrupted();
   bool remove(const std::string& id);

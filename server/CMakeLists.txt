@@ -17,6 +17,20 @@ target_compile_definitions(mitralsph_server_core PUBLIC BOOST_ASIO_NO_DEPRECATED
                                                         BOOST_BEAST_USE_STD_STRING_VIEW)
 target_compile_options(mitralsph_server_core PRIVATE -Wall -Wextra)
 
+# The web viewer (clients/web), compiled in: the server serves these files and no others.
+set(WEB_DIR ${PROJECT_SOURCE_DIR}/clients/web)
+file(GLOB WEB_ASSETS CONFIGURE_DEPENDS RELATIVE ${WEB_DIR}
+     ${WEB_DIR}/*.html ${WEB_DIR}/*.js ${WEB_DIR}/*.css)
+list(TRANSFORM WEB_ASSETS PREPEND ${WEB_DIR}/ OUTPUT_VARIABLE WEB_ASSET_PATHS)
+set(WEB_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/web_assets.cpp)
+add_custom_command(
+  OUTPUT ${WEB_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${WEB_ASSETS_CPP} -DSOURCE_DIR=${WEB_DIR}
+          "-DFILES=${WEB_ASSETS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_web_assets.cmake
+  DEPENDS ${WEB_ASSET_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_web_assets.cmake
+  COMMENT "Compiling clients/web into the server" VERBATIM)
+target_sources(mitralsph_server_core PRIVATE ${WEB_ASSETS_CPP})
+
 add_executable(mitralsph-server ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(mitralsph-server PRIVATE mitralsph_server_core)
 

@@ -52,3 +52,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/slurm)
   set_tests_properties(slurm_tests PROPERTIES LABELS e2e TIMEOUT 900
     ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The web viewer in headless Chromium (Debian's chromium and chromium-driver) against a real
+# server on loopback (pytest driving ChromeDriver over its HTTP API).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web)
+  add_test(NAME web_tests
+           COMMAND /usr/bin/python3 -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/web)
+  set_tests_properties(web_tests PROPERTIES LABELS web TIMEOUT 600
+    ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

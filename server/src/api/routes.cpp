@@ -1,5 +1,7 @@
 #include "api/routes.hpp"
 
+#include "api/web_handlers.hpp"
+
 namespace mitralsph::server::api {
 
 std::vector<http::Route> buildRoutes(ApiContext& c) {
@@ -7,7 +9,7 @@ std::vector<http::Route> buildRoutes(ApiContext& c) {
   auto bind = [&c](http::Response (*f)(ApiContext&, const http::Request&)) {
     return [&c, f](const http::Request& r) { return f(c, r); };
   };
-  return {
+  std::vector<http::Route> routes = {
       {"POST", "/v1/jobs", Access::submit, bind(submitJob)},
       {"GET", "/v1/jobs", Access::read, bind(listJobs)},
       {"GET", "/v1/jobs/{id}", Access::read, bind(getJob)},
@@ -24,6 +26,9 @@ std::vector<http::Route> buildRoutes(ApiContext& c) {
       {"GET", "/healthz", Access::open, bind(health)},
       {"GET", "/metrics", Access::admin, bind(metrics)},
   };
+  // The web viewer: the page at / and its files, a fixed compiled-in set (clients/web).
+  for (auto& route : webRoutes()) routes.push_back(std::move(route));
+  return routes;
 }
 
 }  // namespace mitralsph::server::api

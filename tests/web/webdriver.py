@@ -20,7 +20,7 @@ CHROMIUM_FLAGS = [
     "--disable-dev-shm-usage", "--window-size=1400,1000",
 ]
 
-ELEMENT_KEY = "element-6066-11e4-a4c6-4d5c6e5e5e5e"
+ELEMENT_KEY = "element-6066-11e4-a52e-4f735466cecf"
 
 
 class WebDriverError(AssertionError):

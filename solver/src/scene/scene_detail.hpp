@@ -20,6 +20,8 @@ struct SceneFacts {
 };
 
 void validateBodies(JsonChecker& check, const json& filled, const SceneFacts& facts);
+void checkInitialVelocity(JsonChecker& check, const json& filled, const SceneFacts& facts);
+void validateProbes(JsonChecker& check, const json& filled);
 // Checks a shape; returns it when it is usable.
 std::optional<Shape> checkShape(JsonChecker& check, const json& v, const std::string& pointer);
 

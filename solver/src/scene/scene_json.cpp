@@ -65,6 +65,20 @@ Body bodyFromJson(const json& j) {
   return body;
 }
 
+// fluid.initial_velocity; null (absent) is rest.
+InitialVelocity initialVelocityFromJson(const json& j) {
+  InitialVelocity iv;
+  if (!j.is_object()) return iv;
+  if (j.at("type") == "uniform") {
+    iv.type = InitialVelocity::Type::uniform;
+    iv.value = vec2(j.at("value"));
+  } else {
+    iv.type = InitialVelocity::Type::taylor_green;
+    iv.amplitude = j.at("amplitude").get<Real>();
+  }
+  return iv;
+}
+
 }  // namespace
 
 Shape shapeFromJson(const json& j) {
@@ -104,7 +118,8 @@ Scene sceneFromJson(const nlohmann::json& filled) {
   Scene scene;
   if (filled.contains("fluid")) {
     const json& f = filled["fluid"];
-    scene.fluid = Fluid{f.at("density").get<Real>(), f.at("viscosity").get<Real>()};
+    scene.fluid = Fluid{f.at("density").get<Real>(), f.at("viscosity").get<Real>(),
+                        initialVelocityFromJson(f.value("initial_velocity", json()))};
   }
   if (filled.contains("body_force")) scene.body_force = waveformFromJson(filled["body_force"]);
   const json& d = filled.at("domain");
@@ -121,7 +136,10 @@ Scene sceneFromJson(const nlohmann::json& filled) {
   scene.time = {t.at("end").get<Real>(), t.at("output_interval").get<Real>(),
                 t.at("cfl").get<Real>()};
   const json& m = filled.at("method");
-  scene.method.scheme = Method::Scheme::isph;
+  scene.method.scheme =
+      m.at("scheme") == "wcsph" ? Method::Scheme::wcsph : Method::Scheme::isph;
+  scene.method.sound_speed = m.value("sound_speed", 0.0);
+  scene.method.density_diffusion = m.value("density_diffusion", 0.1);
   scene.method.kernel =
       m.at("kernel") == "wendland_c2" ? Method::Kernel::wendland_c2 : Method::Kernel::cubic_spline;
   scene.method.xsph_epsilon = m.at("xsph_epsilon").get<Real>();

@@ -14,7 +14,8 @@ const Range kPositive = Range().above(0.0);
 void checkFluid(JsonChecker& check, const json& scene, SceneFacts& facts) {
   const json* fluid = check.member(scene, "", "fluid", Presence::optional);
   facts.has_fluid = fluid != nullptr;
-  if (!fluid || !check.object(*fluid, "/fluid", {"density", "viscosity"})) return;
+  if (!fluid || !check.object(*fluid, "/fluid", {"density", "viscosity", "initial_velocity"}))
+    return;
   check.number(*fluid, "/fluid", "density", Presence::required, kPositive);
   check.number(*fluid, "/fluid", "viscosity", Presence::required, kPositive);
 }
@@ -122,9 +123,13 @@ void checkMethod(JsonChecker& check, const json& scene) {
   if (!method ||
       !check.object(*method, "/method",
                     {"scheme", "kernel", "xsph_epsilon", "pressure_gradient", "shifting",
-                     "density_relaxation"}))
+                     "density_relaxation", "solid_substeps", "sound_speed",
+                     "density_diffusion", "damping"}))
     return;
-  check.enumeration(*method, "/method", "scheme", {"isph"}, Presence::required);
+  check.enumeration(*method, "/method", "scheme", {"isph", "wcsph"}, Presence::required);
+  check.number(*method, "/method", "sound_speed", Presence::optional, Range().atLeast(0.0));
+  check.number(*method, "/method", "density_diffusion", Presence::optional,
+               Range().atLeast(0.0).atMost(1.0));
   check.enumeration(*method, "/method", "kernel", {"cubic_spline", "wendland_c2"},
                     Presence::required);
   check.number(*method, "/method", "xsph_epsilon", Presence::required,
@@ -179,6 +184,7 @@ std::vector<SceneProblem> validateScene(const nlohmann::json& filled) {
   checkResolution(check, filled, facts);
   checkTime(check, filled);
   checkMethod(check, filled);
+  checkInitialVelocity(check, filled, facts);
   validateBodies(check, filled, facts);
   checkSolidOnly(check, filled, facts);
   return problems;

@@ -46,6 +46,15 @@ void checkRunnable(const Scene& scene) {
   if (!scene.fluid && !any_elastic)
     problems.push_back({"/fluid", "not_supported",
                         "a solid-only scene (\"fluid\": null) needs at least one elastic body"});
+  // WCSPH with an elastic body in the fluid needs the solid's bulk response from the fluid's
+  // artificial sound speed (K = rho c0^2); that coupling is a follow-up.
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
+    if (scene.fluid && scene.method.scheme == Method::Scheme::wcsph &&
+        scene.bodies[b].kind == Body::Kind::elastic)
+      problems.push_back({"/method/scheme", "not_supported",
+                          "the wcsph scheme does not run elastic bodies in a fluid yet (body " +
+                              std::to_string(b) +
+                              "); use \"scheme\": \"isph\", or \"kind\": \"wall\""});
   if (!problems.empty()) throw SceneError(std::move(problems));
 }
 
@@ -64,6 +73,12 @@ Simulation::Simulation(const Scene& scene, RunOptions options)
   if (options_.initial_velocity) {
     World& w = state_->world;
     for (Index i = 0; i < w.ps.n_real; ++i) {
+  if (scene.fluid && scene.fluid->initial_velocity.type != InitialVelocity::Type::rest) {
+    World& w = state_->world;
+    for (Index i = 0; i < w.ps.n_real; ++i)
+      if (w.ps.kind[i] == Kind::fluid)
+        w.ps.v[i] = scene.fluid->initial_velocity.at(w.ps.x[i], scene.domain);
+  }
       if (w.ps.kind[i] != Kind::fluid && w.ps.kind[i] != Kind::elastic) continue;
       const bool held = !w.solid.empty() && w.solid.clamped[i];
       w.ps.v[i] = held ? Vec2::Zero() : options_.initial_velocity(w.ps.body[i], w.ps.x[i]);
@@ -120,6 +135,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
   const long start_step = w.step;
   long particle_steps = 0;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    if (S.wcsph) S.dt0 = std::min(S.dt0, S.wcsph->acousticTimeStep(w));
   auto progress = [&](bool force) {
     const auto now = Clock::now();
     if (!force && now - last_progress < std::chrono::milliseconds(250)) return;
@@ -185,8 +201,20 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
     const Real dt = steps_left <= 1 ? t_out - w.t : (t_out - w.t) / steps_left;
     const bool at_output = steps_left <= 1;
     const long n_before = w.ps.n_real;
-    StepReport rep = S.solid ? S.solid->step(w, dt, at_output) : S.scheme.step(w, dt, at_output);
+    StepReport rep = S.solid   ? S.solid->step(w, dt, at_output)
+                     : S.wcsph ? S.wcsph->step(w, dt, at_output)
+                               : S.scheme.step(w, dt, at_output);
     particle_steps += n_before;
+    // Elastic bodies in the fluid are sub-stepped inside the fluid step, unless the scene
+    // turns that off: then every step is a solid step with its own projection.
+    if (const SolidSubstepper* sub = S.scheme.solid();
+        sub && scene.method.solid_substeps == Method::SolidSubsteps::off &&
+        sub->timeStep() < tl.dt)
+      tl.dt = sub->timeStep(), tl.binding = "solid_wave_speed";
+    if (S.wcsph) {
+      const Real dta = S.wcsph->acousticTimeStep(w);
+      if (dta < tl.dt) tl.dt = dta, tl.binding = "acoustic";
+    }
     std::optional<Diagnosis> diag;
     if (!rep.pressure.converged) {
       Diagnosis d;
@@ -247,3 +275,5 @@ SceneEstimate estimateScene(const Scene& scene) {
 }
 
 }  // namespace mitralsph
+  if (scene.fluid && scene.method.scheme == Method::Scheme::wcsph)
+    e.dt_estimate = std::min(e.dt_estimate, WcsphScheme(w).acousticTimeStep(w));

@@ -1,6 +1,7 @@
 #pragma once
 // The scene: every job parameter, as plain structs filled from the JSON scene
 // (api/scene.schema.json). SI units. Filled by sceneFromJson() after validateScene().
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -26,9 +27,23 @@ struct Waveform {
   Real maxMagnitude() const;
 };
 
+struct Domain;
+
+// The fluid's velocity at t = 0: rest, uniform, or the Taylor-Green vortex on a square
+// periodic box of side L: u = -U cos(2 pi x/L) sin(2 pi y/L), v = U sin(2 pi x/L) cos(2 pi y/L).
+struct InitialVelocity {
+  enum class Type { rest, uniform, taylor_green };
+  Type type = Type::rest;
+  Vec2 value = Vec2::Zero();  // uniform
+  Real amplitude = 0;         // taylor_green: U
+  Vec2 at(const Vec2& x, const Domain& domain) const;
+  Real maxSpeed() const { return type == Type::uniform ? value.norm() : std::abs(amplitude); }
+};
+
 struct Fluid {
   Real density = 1056.0;
   Real viscosity = 4e-3;  // dynamic, Pa s
+  InitialVelocity initial_velocity;
 };
 
 struct Side {
@@ -91,7 +106,9 @@ struct TimeSettings {
 };
 
 struct Method {
-  enum class Scheme { isph };
+  // isph: the paper's projection; wcsph: weakly compressible (linear equation of state,
+  // delta-SPH density diffusion), the scheme most SPH codes use.
+  enum class Scheme { isph, wcsph };
   enum class Kernel { cubic_spline, wendland_c2 };
   Scheme scheme = Scheme::isph;
   Kernel kernel = Kernel::cubic_spline;
@@ -104,6 +121,29 @@ struct Method {
   PressureGradient pressure_gradient = PressureGradient::difference;
   Real shifting = 2;            // Lind et al. 2012 coefficient A; 0: off (the paper)
   Real density_relaxation = 1;  // weight of (rho0 - rho) in the PPE source; 1: the paper
+  // Elastic bodies in a fluid: sub-cycle the solid's explicit stress update inside each fluid
+  // step (automatic), or step fluid and solid together at the solid's limit (off: one
+  // pressure projection per solid step, the reference the sub-cycling is measured against).
+  enum class SolidSubsteps { automatic, off };
+  SolidSubsteps solid_substeps = SolidSubsteps::automatic;
+  // wcsph: artificial sound speed c0 (m/s); 0 picks 10 U_ref from the scene's known speeds.
+  Real sound_speed = 0;
+  Real density_diffusion = 0.1;  // wcsph: delta of delta-SPH (Antuono et al. 2010)
+  // Velocity damping rate c (1/s) of solid particles, du/dt += -c u: brings a quasi-static
+  // run (a cantilever under a load) to rest. 0: none (dynamics).
+  Real damping = 0;
+};
+
+// An observation point or line, sampled at every output frame (HDF5 /probes/NAME).
+// point: pressure and velocity at `at`, kernel-interpolated over fluid particles
+// (Shepard-normalised); section: the flow rate through the segment from -> to, m^2/s in 2D,
+// positive along the segment's direction turned clockwise (+x for a section drawn upwards).
+struct Probe {
+  enum class Type { point, section };
+  std::string name;
+  Type type = Type::point;
+  Vec2 at = Vec2::Zero();
+  Vec2 from = Vec2::Zero(), to = Vec2::Zero();
 };
 
 struct Scene {

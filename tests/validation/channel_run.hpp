@@ -24,7 +24,7 @@ namespace mitralsph::validation {
 // The fluid particles of one output frame.
 struct FluidFrame {
   double time = 0;
-  std::vector<double> y, u, v;
+  std::vector<double> x, y, u, v;
 };
 
 struct ChannelRun {
@@ -91,6 +91,7 @@ inline ChannelRun runChannel(const nlohmann::json& scene_json, const std::string
       ff.time = fa.info.time;
       for (std::size_t i = 0; i < fa.kind.size(); ++i) {
         if (fa.kind[i] != static_cast<std::int32_t>(Kind::fluid)) continue;
+        ff.x.push_back(fa.position[2 * i]);
         ff.y.push_back(fa.position[2 * i + 1]);
         ff.u.push_back(fa.velocity[2 * i]);
         ff.v.push_back(fa.velocity[2 * i + 1]);

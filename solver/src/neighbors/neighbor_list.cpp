@@ -28,6 +28,7 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
   out.r.resize(np);
   out.W.resize(np);
   out.F.resize(np);
+  out.blocked.clear();
 #pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
   for (Index i = 0; i < n_query; ++i) {
     Index k = out.offset[i];
@@ -48,7 +49,29 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
   }
 }
 
+template <class K>
+void refresh(const std::vector<Vec2>& x, Index n_query, const K& kernel, NeighborList& nl) {
+#pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
+  for (Index i = 0; i < n_query; ++i) {
+    const Vec2 xi = x[i];
+    for (Index k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const Vec2 d = xi - x[nl.j[k]];
+      const Real r = d.norm();
+      nl.rij[k] = d;
+      nl.r[k] = r;
+      nl.W[k] = kernel.W(r);
+      // A pair blocked by a thin body (leaflet_guard) stays without a gradient.
+      nl.F[k] = r > 0 && (nl.blocked.empty() || !nl.blocked[k]) ? kernel.dWdr(r) / r : 0;
+    }
+  }
+}
+
 }  // namespace
+
+void refreshPairGeometry(const std::vector<Vec2>& x, Index n_query, const AnyKernel& kernel,
+                         NeighborList& nl) {
+  std::visit([&](const auto& k) { refresh(x, n_query, k, nl); }, kernel);
+}
 
 void buildNeighborList(const std::vector<Vec2>& x, Index n_query, Index n_points,
                        const AnyKernel& kernel, CellList& cells, NeighborList& out) {

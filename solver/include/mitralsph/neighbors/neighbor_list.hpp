@@ -14,6 +14,10 @@ struct NeighborList {
   std::vector<Index> j;
   std::vector<Vec2> rij;
   std::vector<Real> r, W, F;
+  // Pairs whose segment crosses a thin body's mid-surface (boundaries/leaflet_guard.hpp):
+  // their F is zero, so no gradient, Laplacian or viscous term couples the two sides; W is
+  // kept (the volume across still counts in the summation density). Empty when none.
+  std::vector<char> blocked;
 
   Index begin(Index i) const { return offset[i]; }
   Index end(Index i) const { return offset[i + 1]; }
@@ -24,5 +28,12 @@ struct NeighborList {
 // |x_i - x_j| < support. Deterministic order (by cell, then index).
 void buildNeighborList(const std::vector<Vec2>& x, Index n_query, Index n_points,
                        const AnyKernel& kernel, CellList& cells, NeighborList& out);
+
+// Recomputes the cached pair quantities of the same pairs at new positions x (real and image
+// entries moved within a step, e.g. to a predictor's half step). Pairs that moved apart beyond
+// the support get W = F = 0; pairs that came within it are missed until the next build, which
+// is the usual treatment of a neighbour list kept for a whole step (they enter at W ~ 0).
+void refreshPairGeometry(const std::vector<Vec2>& x, Index n_query, const AnyKernel& kernel,
+                         NeighborList& nl);
 
 }  // namespace mitralsph

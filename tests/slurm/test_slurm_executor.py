@@ -162,20 +162,25 @@ def test_a_job_killed_on_its_node_is_requeued_and_resumes_from_its_checkpoint(
     (slurm_id, state), = slurm_jobs(cluster, job["id"], all_states=False)
     assert state == "RUNNING"
     before = client.get(f"/v1/jobs/{job['id']}").json()
-    # What a node failure does, by hand: the process dies at once (no checkpoint on the way
-    # out), then Slurm requeues the job; StartTime=now skips Slurm's requeue delay.
-    cluster.run("scancel", "--signal=KILL", slurm_id)
-    wait_until(lambda: [s for _, s in slurm_jobs(cluster, job["id"])] == ["CANCELLED"], 30,
+    # What a node failure does, by hand: SIGKILL to the batch step (the solver: the script
+    # execs it) kills it at once, with no checkpoint on the way out (a plain scancel would be
+    # a cancel: SIGTERM first); then Slurm requeues the job, and StartTime=now skips Slurm's
+    # requeue delay.
+    cluster.run("scancel", "--signal=KILL", "--batch", slurm_id)
+    wait_until(lambda: [s for _, s in slurm_jobs(cluster, job["id"])] == ["FAILED"], 30,
                what="the kill to land")
     cluster.run("scontrol", "requeue", slurm_id)
     cluster.run("scontrol", "update", f"JobId={slurm_id}", "StartTime=now")
     print(f"killed at step {before['step']} with {before['frames']} frame(s)")
 
     done = client.wait_for(job["id"], timeout=180)
-    assert done["status"] == "succeeded", (done, server.stderr())
+    lifecycle = [r for r in run_log(server, job["id"]) if r["event"] in ("start", "end")]
+    assert done["status"] == "succeeded", (done, lifecycle, server.stderr())
     assert done["attempts"] == 2, done
     starts = [r for r in run_log(server, job["id"]) if r["event"] == "start"]
     assert [s["resumed"] for s in starts] == [False, True], starts
+    ends = [r["outcome"] for r in run_log(server, job["id"]) if r["event"] == "end"]
+    assert ends == ["finished"], f"the first attempt was stopped, not killed: {ends}"
     assert starts[1]["step"] > 0, "the second attempt started over instead of resuming"
     history, _ = read_sse(server.port, f"/v1/jobs/{job['id']}/events", timeout=30,
                           stop=lambda e: e["event"] == "status" and e["data"]["status"] in FINAL)

@@ -193,13 +193,21 @@ bool SlurmExecutor::submit(const ActiveJob& job) {
   return true;
 }
 
-void SlurmExecutor::readLog(const ActiveJob& job, Tracked& t) {
+void SlurmExecutor::readLog(ActiveJob& job, Tracked& t) {
   const std::string& id = job.ticket.id;
   std::optional<Progress> last_progress;
   for (const auto& rec : t.log->readNew()) {
     const std::string event = rec.value("event", std::string());
     if (event == "start") {
       t.run_end.reset();
+      // Slurm ran the job again (requeue) faster than a poll saw it pending: the attempt
+      // that ended still goes back to queued, so attempts and history stay true.
+      if (!t.catching_up && t.starts > 0 && !t.requeue_noted && job.status == JobStatus::running) {
+        lifecycle_->reportRequeued(id, "requeued by Slurm");
+        lifecycle_->reportStarted(id);
+      }
+      t.requeue_noted = false;
+      ++t.starts;
       if (!t.catching_up && !rec.value("resumed", false)) lifecycle_->reportFreshStart(id);
     } else if (event == "progress") {
       last_progress = progressFrom(rec);
@@ -331,6 +339,7 @@ void SlurmExecutor::pollOnce() {
       if (job.status == JobStatus::running) {
         t.run_end.reset();
         lifecycle_->reportRequeued(id, "requeued by Slurm");
+        t.requeue_noted = true;
       }
     } else if (isTerminal(st->phase)) {
       if (!t.ended_since) t.ended_since = now;

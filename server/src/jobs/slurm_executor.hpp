@@ -69,11 +69,13 @@ class SlurmExecutor : public Executor {
     bool catching_up = false;  // adopted after a restart: the log was read before
     long known_frames = 0;
     bool cancel_sent = false;
+    int starts = 0;              // start records read: a second one is a new attempt
+    bool requeue_noted = false;  // the store already went running -> queued for it
   };
 
   void pollLoop(std::stop_token stop);
   void pollOnce();
-  void readLog(const ActiveJob& job, Tracked& t);
+  void readLog(ActiveJob& job, Tracked& t);
   void finish(const ActiveJob& job, Tracked& t, const SlurmJobState& s);
   bool submit(const ActiveJob& job);
   std::optional<SlurmJobState> askSacct(const std::string& job_id);

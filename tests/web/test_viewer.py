@@ -12,8 +12,8 @@ from webdriver import wait_until
 # from it; `window.__xss` would be set if it ever ran.
 XSS = "<img src=x onerror=window.__xss=1>"
 
-# A fluid-only channel (elastic bodies in a fluid are refused at submit until the coupling
-# lands), coarse: dx = 2 mm puts 10 particles across the 20 mm channel.
+# The channel without its leaflet, coarse (dx = 2 mm puts 10 particles across the 20 mm
+# channel): a run of seconds.
 DX = "0.002"
 END = "0.3"
 FRAME_INTERVAL = "0.03"
@@ -110,8 +110,8 @@ def test_page_and_files_are_a_fixed_set(server):
 
 def test_refused_submit_shows_the_problem_as_text(server, browser):
     open_page(browser, server)
-    # The default scene keeps its leaflet: an elastic body in a fluid, refused at submit. Its
-    # name carries markup, which the server's message quotes.
+    # The leaflet's name carries markup: body names must match a pattern (they become HDF5
+    # group names), so the submit is refused, and the server's message quotes the name.
     scene = json.loads(browser.execute("return document.getElementById('scene-editor').value"))
     scene["bodies"][0]["name"] = XSS
     browser.click(browser.find("#editor-box summary"))

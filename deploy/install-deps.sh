@@ -20,7 +20,6 @@ packages=(
   python3-venv python3-setuptools python3-wheel python3-jsonschema python3-yaml
   curl
   slurm-wlm munge
-  slurm-wlm munge
   chromium chromium-driver
 )
 

@@ -262,7 +262,7 @@ def throughput(args, work):
             steps = max(20, int((1e7 if scheme == "wcsph" else 2.5e6) / (n * n)))
             if args.quick:
                 steps = max(10, steps // 4)
-            for threads in (1, 2):
+            for threads in args.threads:
                 cpus = args.cpu if threads == 1 else args.cpus2
                 out, wall, _ = timed([args.profile_exe, scene_path, "--steps", str(steps),
                                       "--threads", str(threads)], cpus)
@@ -453,6 +453,8 @@ def main():
     ap.add_argument("--cpus2", default="0,1", help="cores for 2-thread runs")
     ap.add_argument("--quick", action="store_true", help="smaller ladders (a smoke run)")
     ap.add_argument("--no-pysph", action="store_true", help="leave the peer table out")
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2],
+                    help="thread counts of the throughput runs")
     ap.add_argument("--skip-ladders", action="store_true")
     ap.add_argument("--skip-throughput", action="store_true")
     args = ap.parse_args()

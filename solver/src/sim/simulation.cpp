@@ -43,9 +43,6 @@ void checkRunnable(const Scene& scene) {
                           "the fluid's projection, so it needs a fluid; in a solid-only scene "
                           "give a compressible material (poisson_ratio < 0.5, e.g. 0.49)"});
   }
-  if (!scene.fluid && !any_elastic)
-    problems.push_back({"/fluid", "not_supported",
-                        "a solid-only scene (\"fluid\": null) needs at least one elastic body"});
   // WCSPH with an elastic body in the fluid needs the solid's bulk response from the fluid's
   // artificial sound speed (K = rho c0^2); that coupling is a follow-up.
   for (std::size_t b = 0; b < scene.bodies.size(); ++b)
@@ -55,6 +52,9 @@ void checkRunnable(const Scene& scene) {
                           "the wcsph scheme does not run elastic bodies in a fluid yet (body " +
                               std::to_string(b) +
                               "); use \"scheme\": \"isph\", or \"kind\": \"wall\""});
+  if (!scene.fluid && !any_elastic)
+    problems.push_back({"/fluid", "not_supported",
+                        "a solid-only scene (\"fluid\": null) needs at least one elastic body"});
   if (!problems.empty()) throw SceneError(std::move(problems));
 }
 
@@ -70,15 +70,15 @@ Simulation::Simulation(const Scene& scene, RunOptions options)
     : options_(std::move(options)), scene_(scene) {
   checkRunnable(scene);
   state_ = std::make_unique<SimulationState>(scene, buildParticles(scene));
-  if (options_.initial_velocity) {
-    World& w = state_->world;
-    for (Index i = 0; i < w.ps.n_real; ++i) {
   if (scene.fluid && scene.fluid->initial_velocity.type != InitialVelocity::Type::rest) {
     World& w = state_->world;
     for (Index i = 0; i < w.ps.n_real; ++i)
       if (w.ps.kind[i] == Kind::fluid)
         w.ps.v[i] = scene.fluid->initial_velocity.at(w.ps.x[i], scene.domain);
   }
+  if (options_.initial_velocity) {
+    World& w = state_->world;
+    for (Index i = 0; i < w.ps.n_real; ++i) {
       if (w.ps.kind[i] != Kind::fluid && w.ps.kind[i] != Kind::elastic) continue;
       const bool held = !w.solid.empty() && w.solid.clamped[i];
       w.ps.v[i] = held ? Vec2::Zero() : options_.initial_velocity(w.ps.body[i], w.ps.x[i]);
@@ -126,6 +126,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
   if (S.dt0 == 0) {
     S.dt0 = stableTimeStep(w).dt;
     if (S.solid) S.dt0 = std::min(S.dt0, S.solid->solidTimeStep(w));
+    if (S.wcsph) S.dt0 = std::min(S.dt0, S.wcsph->acousticTimeStep(w));
   }
   const StabilityLimits lim = stabilityLimits(w, S.dt0);
 
@@ -135,7 +136,6 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
   const long start_step = w.step;
   long particle_steps = 0;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-    if (S.wcsph) S.dt0 = std::min(S.dt0, S.wcsph->acousticTimeStep(w));
   auto progress = [&](bool force) {
     const auto now = Clock::now();
     if (!force && now - last_progress < std::chrono::milliseconds(250)) return;
@@ -194,6 +194,10 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
       const Real dts = S.solid->solidTimeStep(w);
       if (dts < tl.dt) tl.dt = dts, tl.binding = "solid_wave_speed";
     }
+    if (S.wcsph) {
+      const Real dta = S.wcsph->acousticTimeStep(w);
+      if (dta < tl.dt) tl.dt = dta, tl.binding = "acoustic";
+    }
     const Real t_out = frameTime(scene, S.next_frame);
     // Equal steps up to the next output time: a last sliver of a step would scale the
     // density-invariant source (rho0 - rho*)/(rho0 dt^2) by 1/dt^2 and kick the velocity.
@@ -205,16 +209,6 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
                      : S.wcsph ? S.wcsph->step(w, dt, at_output)
                                : S.scheme.step(w, dt, at_output);
     particle_steps += n_before;
-    // Elastic bodies in the fluid are sub-stepped inside the fluid step, unless the scene
-    // turns that off: then every step is a solid step with its own projection.
-    if (const SolidSubstepper* sub = S.scheme.solid();
-        sub && scene.method.solid_substeps == Method::SolidSubsteps::off &&
-        sub->timeStep() < tl.dt)
-      tl.dt = sub->timeStep(), tl.binding = "solid_wave_speed";
-    if (S.wcsph) {
-      const Real dta = S.wcsph->acousticTimeStep(w);
-      if (dta < tl.dt) tl.dt = dta, tl.binding = "acoustic";
-    }
     std::optional<Diagnosis> diag;
     if (!rep.pressure.converged) {
       Diagnosis d;
@@ -269,11 +263,11 @@ SceneEstimate estimateScene(const Scene& scene) {
     } catch (const SceneError&) {
     }
   }
+  if (scene.fluid && scene.method.scheme == Method::Scheme::wcsph)
+    e.dt_estimate = std::min(e.dt_estimate, WcsphScheme(w).acousticTimeStep(w));
   e.steps_estimate = static_cast<long>(std::ceil(scene.time.end / e.dt_estimate));
   e.memory_bytes = static_cast<double>(e.particles) * kBytesPerParticleEstimate + 16e6;
   return e;
 }
 
 }  // namespace mitralsph
-  if (scene.fluid && scene.method.scheme == Method::Scheme::wcsph)
-    e.dt_estimate = std::min(e.dt_estimate, WcsphScheme(w).acousticTimeStep(w));

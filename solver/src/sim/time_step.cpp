@@ -9,6 +9,7 @@ namespace mitralsph {
 Real speedBound(const World& w) {
   Real u = 0;
   for (Index i = 0; i < w.ps.n_real; ++i) u = std::max(u, w.ps.v[i].norm());
+  if (w.scene.fluid) u = std::max(u, w.scene.fluid->initial_velocity.maxSpeed());
   const Domain& d = w.scene.domain;
   for (const Side* s : {&d.left, &d.right, &d.bottom, &d.top}) {
     if (s->type == Side::Type::inlet) u = std::max(u, s->velocity.maxMagnitude());

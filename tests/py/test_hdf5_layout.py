@@ -106,6 +106,47 @@ def test_bodies(sample):
         assert np.all(np.diff(body["time"][()]) > 0)
 
 
+def test_elastic_body_series(sample):
+    # An elastic body: tip (T x 2), max_von_mises (T) and energy (T x 2, kinetic and elastic,
+    # named by a columns attribute) beside time and force, all extendible.
+    with h5py.File(sample, "r") as f:
+        body = f["bodies"]["plate"]
+        assert set(body) == {"time", "force", "tip", "max_von_mises", "energy"}
+        expected = {"time": ((3,), "s"), "force": ((3, 2), "N/m"), "tip": ((3, 2), "m"),
+                    "max_von_mises": ((3,), "Pa"), "energy": ((3, 2), "J/m")}
+        for name, (shape, units) in expected.items():
+            ds = body[name]
+            assert ds.shape == shape, name
+            assert ds.dtype == np.float64, name
+            assert ds.maxshape[0] is None, name
+            assert attr_str(ds.attrs["units"]) == units, name
+        assert json.loads(attr_str(body["energy"].attrs["columns"])) == ["kinetic", "elastic"]
+        assert body["tip"][2, 1] == pytest.approx(0.098)
+        assert list(body["max_von_mises"][()]) == pytest.approx([0.0, 1e3, 2e3])
+        assert list(body["energy"][2]) == pytest.approx([1.0, 0.5])
+        # A wall body (or one without elastic particles) keeps time and force only.
+        assert set(f["bodies"]["leaflet"]) == {"time", "force"}
+
+
+def test_probes(sample):
+    with h5py.File(sample, "r") as f:
+        probes = f["probes"]
+        assert set(probes) == {"upstream", "inlet"}
+        point, section = probes["upstream"], probes["inlet"]
+        assert set(point) == {"time", "pressure", "velocity"}
+        assert set(section) == {"time", "flow_rate"}
+        assert point["pressure"].shape == (3,) and point["velocity"].shape == (3, 2)
+        assert section["flow_rate"].shape == (3,)
+        units = {"time": "s", "pressure": "Pa", "velocity": "m/s", "flow_rate": "m^2/s"}
+        for g in (point, section):
+            for name, ds in g.items():
+                assert ds.dtype == np.float64
+                assert attr_str(ds.attrs["units"]) == units[name]
+        assert list(point["pressure"][()]) == pytest.approx([100.0, 101.0, 102.0])
+        assert list(section["flow_rate"][()]) == pytest.approx([0.0, 2e-3, 4e-3])
+        assert list(point["time"][()]) == list(section["time"][()])
+
+
 def test_diagnosis(sample):
     with h5py.File(sample, "r") as f:
         d = f["diagnosis"]

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "mitralsph/io/hdf5_lock.hpp"
+#include "mitralsph/io/result_series.hpp"
 #include "mitralsph/io/result_writer.hpp"
 #include "mitralsph/particles/particle_kind.hpp"
 #include "unit/scratch_dir.hpp"
@@ -143,6 +144,25 @@ TEST(ResultWriter, WritesSampleFile) {
       EXPECT_EQ(w.writeFrame(written.back().view()), k);
       for (int s = 0; s < 4; ++s)
         w.appendBodySample("leaflet", {frameTime(k) + 0.0025 * s, Vec2(1.0 * k, -0.5 * s)});
+      // An elastic body's series (tip, max_von_mises, energy) and one probe of each type.
+      BodySample b;
+      b.time = frameTime(k);
+      b.solid = true;
+      b.tip = Vec2(0.2, 0.1 - 0.001 * k);
+      b.max_von_mises = 1e3 * k;
+      b.kinetic_energy = 0.5 * k;
+      b.elastic_energy = 0.25 * k;
+      w.appendBodySample("plate", b);
+      ProbeSample point;
+      point.time = frameTime(k);
+      point.pressure = 100.0 + k;
+      point.velocity = Vec2(0.1 * k, -0.01 * k);
+      w.appendProbeSample("upstream", point);
+      ProbeSample section;
+      section.type = ProbeSample::Type::section;
+      section.time = frameTime(k);
+      section.flow_rate = 2e-3 * k;
+      w.appendProbeSample("inlet", section);
     }
     w.writeDiagnosis(sampleDiagnosis());
     EXPECT_EQ(w.frameCount(), 3);
@@ -251,6 +271,60 @@ TEST(ResultWriter, ReaderThreadReadsWhileWriterAppends) {
   EXPECT_EQ(errors.load(), 0);
   EXPECT_GT(reads.load(), 0);
   EXPECT_EQ(listFrames(path).size(), static_cast<size_t>(kFrames));
+}
+
+// The solid and probe series are trimmed with the frames on resume and then continue.
+TEST(ResultWriter, ReopenTrimsSolidAndProbeSeries) {
+  const ScratchDir scratch("io_reopen_series");
+  const fs::path path = scratch / "run.h5";
+  auto solid = [](int k, double scale) {
+    BodySample b;
+    b.time = frameTime(k);
+    b.solid = true;
+    b.tip = Vec2(scale * k, 1);
+    b.max_von_mises = scale * k;
+    b.kinetic_energy = scale;
+    b.elastic_energy = -scale;
+    return b;
+  };
+  auto section = [](int k, double q) {
+    ProbeSample p;
+    p.type = ProbeSample::Type::section;
+    p.time = frameTime(k);
+    p.flow_rate = q;
+    return p;
+  };
+  {
+    ResultWriter w(path, sampleScene(), allKinds());
+    for (int k = 0; k < 5; ++k) {
+      w.writeFrame(makeFrame(20, k, true).view());
+      w.appendBodySample("plate", solid(k, 1));
+      w.appendProbeSample("q", section(k, 1));
+    }
+  }
+  {
+    auto w = ResultWriter::reopen(path, 3, frameTime(2));
+    for (int k = 3; k < 5; ++k) {
+      w->writeFrame(makeFrame(30, k, true).view());
+      w->appendBodySample("plate", solid(k, 10));
+      w->appendProbeSample("q", section(k, 10));
+    }
+  }
+  const auto tip = readResultSeries(path, "bodies/plate/tip");
+  const auto vm = readResultSeries(path, "bodies/plate/max_von_mises");
+  const auto energy = readResultSeries(path, "bodies/plate/energy");
+  const auto q = readResultSeries(path, "probes/q/flow_rate");
+  ASSERT_TRUE(tip && vm && energy && q);
+  ASSERT_EQ(tip->rows(), 5u);
+  EXPECT_EQ(tip->cols(), 2u);
+  EXPECT_EQ(energy->cols(), 2u);
+  ASSERT_EQ(vm->rows(), 5u);
+  ASSERT_EQ(q->rows(), 5u);
+  EXPECT_EQ(vm->values, (std::vector<double>{0, 1, 2, 30, 40}));
+  EXPECT_EQ(q->values, (std::vector<double>{1, 1, 1, 10, 10}));
+  EXPECT_EQ(energy->values[2 * 4], 10);
+  EXPECT_EQ(energy->values[2 * 4 + 1], -10);
+  EXPECT_EQ(tip->values[2 * 3], 30);
 }
 
 TEST(ResultWriter, ReopenDropsLaterFramesAndAppends) {

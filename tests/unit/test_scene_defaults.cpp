@@ -1,6 +1,7 @@
 // The default scene (the paper's case), filling a submitted patch, and conversion to structs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -208,6 +209,60 @@ TEST(SceneLoad, ErrorListsEveryProblemReadably) {
     EXPECT_EQ(j.size(), 3u);
     EXPECT_TRUE(j.contains("pointer") && j.contains("rule") && j.contains("message"));
   }
+}
+
+
+// The default scene probes the transvalvular pressure drop (1 cm upstream of the leaflet at
+// x = 0, 2 cm downstream of its downstream face at x = 0.0305, mid-height) and the flow rate
+// just past the inlet and at mid-channel; a patch replaces the list or removes it with null.
+TEST(SceneDefaults, DefaultProbesReadThePressureDropAndTheFlowRates) {
+  const Scene s = loadScene(json::object());
+  ASSERT_EQ(s.probes.size(), 4u);
+  EXPECT_EQ(s.probes[0].name, "upstream");
+  EXPECT_EQ(s.probes[0].type, Probe::Type::point);
+  EXPECT_EQ(s.probes[0].at, Vec2(0.0, 0.01));
+  EXPECT_EQ(s.probes[1].name, "downstream");
+  EXPECT_EQ(s.probes[1].at, Vec2(0.0305, 0.01));
+  const Real leaflet_back = s.bodies[0].shape.max.x();
+  EXPECT_NEAR(s.probes[0].at.x(), s.bodies[0].shape.min.x() - 0.01, 1e-12);
+  EXPECT_NEAR(s.probes[1].at.x(), leaflet_back + 0.02, 1e-12);
+  EXPECT_EQ(s.probes[2].name, "inlet");
+  EXPECT_EQ(s.probes[2].type, Probe::Type::section);
+  EXPECT_EQ(s.probes[2].from, Vec2(0.0005, 0.0));
+  EXPECT_EQ(s.probes[2].to, Vec2(0.0005, 0.02));
+  EXPECT_EQ(s.probes[3].name, "mid_channel");
+  EXPECT_EQ(s.probes[3].from, Vec2(0.075, 0.0));
+  EXPECT_EQ(Method{}.damping, s.method.damping);
+  EXPECT_TRUE(loadScene(json::parse(R"({"probes": null})")).probes.empty());
+  const Scene one = loadScene(json::parse(R"({"probes": [{"name": "q", "type": "section",
+                                             "from": [0.02, 0.0], "to": [0.02, 0.02]}]})"));
+  ASSERT_EQ(one.probes.size(), 1u);
+  EXPECT_EQ(one.probes[0].to, Vec2(0.02, 0.02));
+}
+
+TEST(SceneDefaults, BadProbesAreReportedWithTheirPointers) {
+  auto pointers = [](const char* patch) {
+    std::vector<std::string> out;
+    for (const SceneProblem& p : validateScene(fillScene(json::parse(patch))))
+      out.push_back(p.pointer + " " + p.rule);
+    return out;
+  };
+  auto has = [](const std::vector<std::string>& v, const std::string& want) {
+    return std::find(v.begin(), v.end(), want) != v.end();
+  };
+  EXPECT_TRUE(
+      has(pointers(R"({"probes": [{"name": "a", "type": "point"}]})"), "/probes/0/at required"));
+  EXPECT_TRUE(has(pointers(R"({"probes": [{"name": "a", "type": "point", "at": [0, 0]},
+                                      {"name": "a", "type": "point", "at": [0, 0]}]})"),
+                  "/probes/1/name unique"));
+  EXPECT_TRUE(has(pointers(R"({"probes": [{"name": "s", "type": "section", "from": [0.01, 0],
+                                       "to": [0.01, 0]}]})"),
+                  "/probes/0/to distinct"));
+  EXPECT_TRUE(has(pointers(R"({"probes": [{"name": "s", "type": "section", "at": [0, 0],
+                                       "from": [0, 0], "to": [0, 0.01]}]})"),
+                  "/probes/0/at not_allowed"));
+  EXPECT_TRUE(has(pointers(R"({"probes": {"name": "s"}})"), "/probes type"));
+  EXPECT_TRUE(has(pointers(R"({"method": {"damping": -1}})"), "/method/damping minimum"));
 }
 
 }  // namespace

@@ -24,16 +24,65 @@ namespace fmt = result_format;
 
 namespace {
 
-// Body samples are buffered and written with the next frame or flush: a solver may sample
-// forces every step, and one small HDF5 append per step would cost more than the step's output.
+// Body and probe samples are buffered and written with the next frame or flush: a solver may
+// sample forces every step, and one small HDF5 append per step would cost more than the step's
+// output.
 constexpr size_t kMaxPendingSamples = 4096;
 constexpr hsize_t kBodyChunk = 1024;
 
-struct BodySeries {
-  h5::Handle time, force;
-  hsize_t count = 0;
-  std::vector<double> pending_time, pending_force;
+// The datasets a time series group (/bodies/NAME, /probes/NAME) may hold, in the order they
+// are created: `time` first, then the values (api/hdf5-layout.md). cols 0: one value per row.
+struct SeriesSpec {
+  const char* name;
+  hsize_t cols;
+  const char* units;
+  const char* columns;  // JSON list naming the columns, or null
 };
+constexpr SeriesSpec kSeriesSpecs[] = {
+    {"time", 0, "s", nullptr},
+    {"force", 2, "N/m", nullptr},
+    {"tip", 2, "m", nullptr},
+    {"max_von_mises", 0, "Pa", nullptr},
+    {"energy", 2, "J/m", R"(["kinetic", "elastic"])"},
+    {"pressure", 0, "Pa", nullptr},
+    {"velocity", 2, "m/s", nullptr},
+    {"flow_rate", 0, "m^2/s", nullptr},
+};
+
+const SeriesSpec* seriesSpec(const std::string& name) {
+  for (const SeriesSpec& s : kSeriesSpecs)
+    if (name == s.name) return &s;
+  return nullptr;
+}
+
+struct SeriesColumn {
+  const SeriesSpec* spec = nullptr;
+  h5::Handle d;
+  std::vector<double> pending;
+};
+
+// One group's series: columns[0] is `time`; every column has `count` rows on disk.
+struct Series {
+  std::vector<SeriesColumn> columns;
+  hsize_t count = 0;
+
+  SeriesColumn& column(const char* name) {
+    for (SeriesColumn& c : columns)
+      if (std::string(c.spec->name) == name) return c;
+    throw std::logic_error(std::string("result series has no column '") + name + "'");
+  }
+  bool has(const char* name) const {
+    for (const SeriesColumn& c : columns)
+      if (std::string(c.spec->name) == name) return true;
+    return false;
+  }
+};
+
+void checkSeriesName(const char* what, const std::string& name) {
+  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+    throw std::invalid_argument(std::string("invalid ") + what + " name '" + name +
+                                "' for the result file");
+}
 
 // Units of Diagnosis::OffendingParticle::value, which depend on the check that fired.
 const char* valueUnits(const std::string& reason) {
@@ -61,9 +110,9 @@ void syncDirectory(const std::filesystem::path& file) {
 
 struct ResultWriter::Impl {
   std::filesystem::path path;
-  h5::Handle file, snapshots, bodies;
+  h5::Handle file, snapshots, bodies, probes;
   std::vector<XdmfFrame> frames;
-  std::map<std::string, BodySeries> series;
+  std::map<std::string, Series> series;  // by "bodies/NAME" or "probes/NAME"
   bool write_xdmf = true;
   std::int64_t generation = 0;
 
@@ -80,6 +129,7 @@ struct ResultWriter::Impl {
     h5::writeScalar<std::int64_t>(snapshots.get(), fmt::kFramesComplete, 0, path);
     h5::writeScalar<std::int64_t>(snapshots.get(), fmt::kGeneration, 0, path);
     bodies = h5::createGroup(file.get(), "bodies", path);
+    probes = h5::createGroup(file.get(), "probes", path);
   }
 
   void writeFrameGroup(const FrameData& f, int index) {
@@ -112,28 +162,58 @@ struct ResultWriter::Impl {
     frames.push_back({index, f.time, n, !f.stress.empty()});
   }
 
-  BodySeries& body(const std::string& name) {
-    auto it = series.find(name);
-    if (it != series.end()) return it->second;
-    BodySeries s;
-    if (h5::exists(bodies.get(), name)) {
-      h5::Handle g = h5::openGroup(bodies.get(), name, path);
-      s.time = h5::Handle(
-          h5::checkId(H5Dopen2(g.get(), "time", H5P_DEFAULT), "cannot open body time in", path),
-          H5Dclose);
-      s.force = h5::Handle(
-          h5::checkId(H5Dopen2(g.get(), "force", H5P_DEFAULT), "cannot open body force in", path),
-          H5Dclose);
-      s.count = h5::datasetShape(s.time.get(), path).at(0);
-    } else {
-      h5::Handle g = h5::createGroup(bodies.get(), name, path);
-      s.time = createSeries(g.get(), "time", 0, "s");
-      s.force = createSeries(g.get(), "force", 2, "N/m");
-    }
-    return series.emplace(name, std::move(s)).first->second;
+  hid_t groupOf(const std::string& top) const {
+    return top == "probes" ? probes.get() : bodies.get();
   }
 
-  h5::Handle createSeries(hid_t g, const char* name, hsize_t cols, const char* units) {
+  // The series of /TOP/NAME as it is in the file (every known dataset it holds), or nullptr
+  // when the group does not exist yet.
+  Series* openSeries(const std::string& top, const std::string& name) {
+    const std::string key = top + "/" + name;
+    auto it = series.find(key);
+    if (it != series.end()) return &it->second;
+    if (!h5::exists(groupOf(top), name)) return nullptr;
+    h5::Handle g = h5::openGroup(groupOf(top), name, path);
+    Series s;
+    for (const SeriesSpec& spec : kSeriesSpecs) {
+      if (!h5::exists(g.get(), spec.name)) continue;
+      SeriesColumn c;
+      c.spec = &spec;
+      c.d = h5::Handle(h5::checkId(H5Dopen2(g.get(), spec.name, H5P_DEFAULT),
+                                   "cannot open a time series in", path),
+                       H5Dclose);
+      s.columns.push_back(std::move(c));
+    }
+    if (s.columns.empty() || std::string(s.columns[0].spec->name) != "time")
+      throw std::runtime_error("result file '" + path.string() + "': /" + key + " has no time");
+    s.count = h5::datasetShape(s.columns[0].d.get(), path).at(0);
+    return &series.emplace(key, std::move(s)).first->second;
+  }
+
+  // The series of /TOP/NAME with exactly `columns` (time first), created when new.
+  Series& seriesFor(const std::string& top, const std::string& name,
+                    std::initializer_list<const char*> columns) {
+    if (Series* s = openSeries(top, name)) {
+      for (const char* c : columns)
+        if (!s->has(c))
+          throw std::logic_error("result series /" + top + "/" + name + " has no '" + c + "'");
+      return *s;
+    }
+    h5::Handle g = h5::createGroup(groupOf(top), name, path);
+    Series s;
+    for (const char* c : columns) {
+      const SeriesSpec* spec = seriesSpec(c);
+      if (!spec) throw std::logic_error(std::string("unknown result series '") + c + "'");
+      SeriesColumn col;
+      col.spec = spec;
+      col.d = createSeries(g.get(), *spec);
+      s.columns.push_back(std::move(col));
+    }
+    return series.emplace(top + "/" + name, std::move(s)).first->second;
+  }
+
+  h5::Handle createSeries(hid_t g, const SeriesSpec& spec) {
+    const hsize_t cols = spec.cols;
     const int rank = cols == 0 ? 1 : 2;
     const hsize_t dims[2] = {0, cols}, maxdims[2] = {H5S_UNLIMITED, cols},
                   chunk[2] = {kBodyChunk, cols};
@@ -141,33 +221,42 @@ struct ResultWriter::Impl {
     h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     H5Pset_chunk(dcpl.get(), rank, chunk);
     h5::Handle d(
-        H5Dcreate2(g, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+        H5Dcreate2(g, spec.name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
         H5Dclose);
-    h5::checkId(d.get(), "cannot create body series in", path);
-    h5::writeStringAttribute(d.get(), "units", units, path);
+    h5::checkId(d.get(), "cannot create a time series in", path);
+    h5::writeStringAttribute(d.get(), "units", spec.units, path);
+    if (spec.columns) h5::writeStringAttribute(d.get(), "columns", spec.columns, path);
     return d;
   }
 
   void appendRows(hid_t d, hsize_t at, hsize_t m, hsize_t cols, const double* data) {
     const int rank = cols == 0 ? 1 : 2;
     const hsize_t size[2] = {at + m, cols}, start[2] = {at, 0}, count[2] = {m, cols};
-    h5::checkOk(H5Dset_extent(d, size), "cannot extend body series in", path);
+    h5::checkOk(H5Dset_extent(d, size), "cannot extend a time series in", path);
     h5::Handle fspace(H5Dget_space(d), H5Sclose);
     H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
     h5::Handle mspace(H5Screate_simple(rank, count, nullptr), H5Sclose);
     h5::checkOk(H5Dwrite(d, H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, data),
-                "cannot write body series in", path);
+                "cannot write a time series in", path);
+  }
+
+  void trimSeries(Series& s, hsize_t keep) {
+    for (SeriesColumn& c : s.columns) {
+      const hsize_t dims[2] = {keep, c.spec->cols};
+      h5::checkOk(H5Dset_extent(c.d.get(), dims), "cannot trim a time series in", path);
+    }
+    s.count = keep;
   }
 
   void writePendingBodies() {
     for (auto& [name, s] : series) {
-      const hsize_t m = s.pending_time.size();
+      const hsize_t m = s.columns[0].pending.size();
       if (m == 0) continue;
-      appendRows(s.time.get(), s.count, m, 0, s.pending_time.data());
-      appendRows(s.force.get(), s.count, m, 2, s.pending_force.data());
+      for (SeriesColumn& c : s.columns) {
+        appendRows(c.d.get(), s.count, m, c.spec->cols, c.pending.data());
+        c.pending.clear();
+      }
       s.count += m;
-      s.pending_time.clear();
-      s.pending_force.clear();
     }
   }
 
@@ -195,6 +284,7 @@ struct ResultWriter::Impl {
     series.clear();
     snapshots.reset();
     bodies.reset();
+    probes.reset();
     H5Fflush(file.get(), H5F_SCOPE_GLOBAL);
     const bool ok = file.reset();
     if (!ok) h5::fail("cannot close", path);
@@ -228,6 +318,10 @@ std::unique_ptr<ResultWriter::Impl> openForResume(const std::filesystem::path& p
                              std::to_string(fmt::kFormatVersion));
   impl->snapshots = h5::openGroup(file, "snapshots", path);
   impl->bodies = h5::openGroup(file, "bodies", path);
+  // Files written before probes existed have no /probes: add it (the one root-group change a
+  // resume makes, before any frame of this generation is written).
+  impl->probes = h5::exists(file, "probes") ? h5::openGroup(file, "probes", path)
+                                            : h5::createGroup(file, "probes", path);
   const std::int64_t complete = fmt::framesComplete(impl->snapshots.get(), path);
   if (complete < next_frame)
     throw std::runtime_error(
@@ -266,16 +360,15 @@ std::unique_ptr<ResultWriter::Impl> openForResume(const std::filesystem::path& p
       h5::checkOk(H5Ldelete(impl->snapshots.get(), name.c_str(), H5P_DEFAULT),
                   "cannot drop a later frame from", path);
   }
-  for (const std::string& name : fmt::childNames(impl->bodies.get(), path)) {
-    BodySeries& s = impl->body(name);
-    const std::vector<double> t =
-        h5::readArray<double>(impl->bodies.get(), (name + "/time").c_str(), path);
-    hsize_t keep = 0;
-    while (keep < t.size() && t[keep] <= last_time) ++keep;
-    const hsize_t tdims[1] = {keep}, fdims[2] = {keep, 2};
-    h5::checkOk(H5Dset_extent(s.time.get(), tdims), "cannot trim body series in", path);
-    h5::checkOk(H5Dset_extent(s.force.get(), fdims), "cannot trim body series in", path);
-    s.count = keep;
+  for (const char* top : {"bodies", "probes"}) {
+    const hid_t g = impl->groupOf(top);
+    for (const std::string& name : fmt::childNames(g, path)) {
+      Series* s = impl->openSeries(top, name);
+      const std::vector<double> t = h5::readArray<double>(g, (name + "/time").c_str(), path);
+      hsize_t keep = 0;
+      while (keep < t.size() && t[keep] <= last_time) ++keep;
+      impl->trimSeries(*s, keep);
+    }
   }
   if (h5::exists(file, "diagnosis"))
     h5::checkOk(H5Ldelete(file, "diagnosis", H5P_DEFAULT), "cannot drop the diagnosis from", path);
@@ -323,22 +416,36 @@ void rebuild(const std::filesystem::path& path, int next_frame, Real last_time,
       dst.writeFrameGroup(f, i);
     }
     dst.setFramesComplete(next_frame);
-    if (h5::exists(src.get(), "bodies")) {
-      h5::Handle bodies = h5::openGroup(src.get(), "bodies", path);
-      for (const std::string& name : fmt::childNames(bodies.get(), path)) {
-        std::vector<double> t, force;
+    for (const char* top : {"bodies", "probes"}) {
+      if (!h5::exists(src.get(), top)) continue;
+      h5::Handle group = h5::openGroup(src.get(), top, path);
+      for (const std::string& name : fmt::childNames(group.get(), path)) {
+        std::vector<std::pair<const SeriesSpec*, std::vector<double>>> data;
         try {
-          t = h5::readArray<double>(bodies.get(), (name + "/time").c_str(), path);
-          force = h5::readArray<double>(bodies.get(), (name + "/force").c_str(), path);
+          for (const SeriesSpec& spec : kSeriesSpecs)
+            if (h5::exists(group.get(), name + "/" + spec.name))
+              data.emplace_back(&spec, h5::readArray<double>(
+                                           group.get(), (name + "/" + spec.name).c_str(), path));
         } catch (const std::runtime_error&) {
           continue;  // a series the crash damaged: its samples are lost, the frames are not
         }
-        BodySeries& s = dst.body(name);
-        for (size_t k = 0; k < t.size() && 2 * k + 1 < force.size() && t[k] <= last_time; ++k) {
-          s.pending_time.push_back(t[k]);
-          s.pending_force.push_back(force[2 * k]);
-          s.pending_force.push_back(force[2 * k + 1]);
+        if (data.empty() || std::string(data[0].first->name) != "time") continue;
+        const std::vector<double>& t = data[0].second;
+        size_t keep = 0;
+        while (keep < t.size() && t[keep] <= last_time) ++keep;
+        for (const auto& [spec, values] : data)
+          keep = std::min<size_t>(keep, values.size() / std::max<hsize_t>(1, spec->cols));
+        h5::Handle g = h5::createGroup(dst.groupOf(top), name, tmp);
+        Series s;
+        for (const auto& [spec, values] : data) {
+          SeriesColumn c;
+          c.spec = spec;
+          c.d = dst.createSeries(g.get(), *spec);
+          const size_t width = std::max<hsize_t>(1, spec->cols);
+          c.pending.assign(values.begin(), values.begin() + keep * width);
+          s.columns.push_back(std::move(c));
         }
+        dst.series.emplace(std::string(top) + "/" + name, std::move(s));
       }
     }
     dst.commit();
@@ -347,6 +454,7 @@ void rebuild(const std::filesystem::path& path, int next_frame, Real last_time,
     dst.series.clear();
     dst.snapshots.reset();
     dst.bodies.reset();
+    dst.probes.reset();
     dst.file.reset();
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
@@ -411,15 +519,41 @@ int ResultWriter::frameCount() const {
 }
 
 void ResultWriter::appendBodySample(const std::string& body, const BodySample& sample) {
-  if (body.empty() || body.find('/') != std::string::npos || body == "." || body == "..")
-    throw std::invalid_argument("invalid body name '" + body + "' for the result file");
+  checkSeriesName("body", body);
   Hdf5Lock lock;
   impl_->requireOpen();
-  BodySeries& s = impl_->body(body);
-  s.pending_time.push_back(sample.time);
-  s.pending_force.push_back(sample.force.x());
-  s.pending_force.push_back(sample.force.y());
-  if (s.pending_time.size() >= kMaxPendingSamples) impl_->writePendingBodies();
+  Series& s = sample.solid ? impl_->seriesFor("bodies", body,
+                                              {"time", "force", "tip", "max_von_mises", "energy"})
+                           : impl_->seriesFor("bodies", body, {"time", "force"});
+  s.column("time").pending.push_back(sample.time);
+  auto& f = s.column("force").pending;
+  f.insert(f.end(), {sample.force.x(), sample.force.y()});
+  if (sample.solid) {
+    auto& tip = s.column("tip").pending;
+    tip.insert(tip.end(), {sample.tip.x(), sample.tip.y()});
+    s.column("max_von_mises").pending.push_back(sample.max_von_mises);
+    auto& e = s.column("energy").pending;
+    e.insert(e.end(), {sample.kinetic_energy, sample.elastic_energy});
+  }
+  if (s.columns[0].pending.size() >= kMaxPendingSamples) impl_->writePendingBodies();
+}
+
+void ResultWriter::appendProbeSample(const std::string& probe, const ProbeSample& sample) {
+  checkSeriesName("probe", probe);
+  Hdf5Lock lock;
+  impl_->requireOpen();
+  const bool section = sample.type == ProbeSample::Type::section;
+  Series& s = section ? impl_->seriesFor("probes", probe, {"time", "flow_rate"})
+                      : impl_->seriesFor("probes", probe, {"time", "pressure", "velocity"});
+  s.column("time").pending.push_back(sample.time);
+  if (section) {
+    s.column("flow_rate").pending.push_back(sample.flow_rate);
+  } else {
+    s.column("pressure").pending.push_back(sample.pressure);
+    auto& v = s.column("velocity").pending;
+    v.insert(v.end(), {sample.velocity.x(), sample.velocity.y()});
+  }
+  if (s.columns[0].pending.size() >= kMaxPendingSamples) impl_->writePendingBodies();
 }
 
 void ResultWriter::writeDiagnosis(const Diagnosis& d) {

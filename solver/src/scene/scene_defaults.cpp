@@ -1,6 +1,9 @@
 // The default scene: the paper's test case (Table I), as read in
 // ../shared/reference/validation.md. api/examples/default.json is this same document; a unit
-// test keeps the two identical.
+// test keeps the two identical. The probes give what cardiovascular engineers report: the
+// transvalvular pressure drop (1 cm upstream of the leaflet, x = 0, and 2 cm downstream of
+// its downstream face, x = 0.0305, at mid-height) and the flow rate just past the inlet and
+// at mid-channel.
 #include "mitralsph/scene/scene_json.hpp"
 
 namespace mitralsph {
@@ -38,7 +41,14 @@ const nlohmann::json& defaultSceneJson() {
   "resolution": {"dx": 0.0005},
   "time": {"end": 1.0, "output_interval": 0.01, "cfl": 0.2},
   "method": {"scheme": "isph", "kernel": "cubic_spline", "xsph_epsilon": 0.5,
-             "pressure_gradient": "difference", "shifting": 2, "density_relaxation": 1}
+             "pressure_gradient": "difference", "shifting": 2, "density_relaxation": 1,
+             "solid_substeps": "auto"},
+  "probes": [
+    {"name": "upstream", "type": "point", "at": [0.0, 0.01]},
+    {"name": "downstream", "type": "point", "at": [0.0305, 0.01]},
+    {"name": "inlet", "type": "section", "from": [0.0005, 0.0], "to": [0.0005, 0.02]},
+    {"name": "mid_channel", "type": "section", "from": [0.075, 0.0], "to": [0.075, 0.02]}
+  ]
 })");
   return kDefault;
 }

@@ -148,6 +148,21 @@ Scene sceneFromJson(const nlohmann::json& filled) {
                                        : Method::PressureGradient::difference;
   scene.method.shifting = m.at("shifting").get<Real>();
   scene.method.density_relaxation = m.at("density_relaxation").get<Real>();
+  scene.method.solid_substeps = m.at("solid_substeps") == "off" ? Method::SolidSubsteps::off
+                                                                : Method::SolidSubsteps::automatic;
+  scene.method.damping = m.value("damping", 0.0);
+  for (const json& p : filled.value("probes", json::array())) {
+    Probe probe;
+    probe.name = p.at("name").get<std::string>();
+    if (p.at("type") == "section") {
+      probe.type = Probe::Type::section;
+      probe.from = vec2(p.at("from"));
+      probe.to = vec2(p.at("to"));
+    } else {
+      probe.at = vec2(p.at("at"));
+    }
+    scene.probes.push_back(std::move(probe));
+  }
   scene.source = filled;
   return scene;
 }

@@ -139,6 +139,8 @@ void checkMethod(JsonChecker& check, const json& scene) {
   check.number(*method, "/method", "shifting", Presence::required, Range().atLeast(0.0).atMost(10.0));
   check.number(*method, "/method", "density_relaxation", Presence::required,
                Range().atLeast(0.0).atMost(1.0));
+  check.enumeration(*method, "/method", "solid_substeps", {"auto", "off"}, Presence::required);
+  check.number(*method, "/method", "damping", Presence::optional, Range().atLeast(0.0));
 }
 
 // Open boundaries create and remove fluid particles; a scene without fluid cannot have them.
@@ -172,7 +174,8 @@ std::vector<SceneProblem> validateScene(const nlohmann::json& filled) {
   std::vector<SceneProblem> problems;
   JsonChecker check(problems);
   if (!check.object(filled, "",
-                    {"fluid", "body_force", "domain", "bodies", "resolution", "time", "method"})) {
+                    {"fluid", "body_force", "domain", "bodies", "resolution", "time", "method",
+                     "probes"})) {
     return problems;
   }
   SceneFacts facts;
@@ -181,11 +184,12 @@ std::vector<SceneProblem> validateScene(const nlohmann::json& filled) {
     checkWaveform(check, *force, "/body_force", true);
   }
   checkDomain(check, filled, facts);
+  checkInitialVelocity(check, filled, facts);
   checkResolution(check, filled, facts);
   checkTime(check, filled);
   checkMethod(check, filled);
-  checkInitialVelocity(check, filled, facts);
   validateBodies(check, filled, facts);
+  validateProbes(check, filled);
   checkSolidOnly(check, filled, facts);
   return problems;
 }

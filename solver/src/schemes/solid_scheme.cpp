@@ -78,15 +78,18 @@ StepReport SolidScheme::step(World& w, Real dt, bool want_forces) {
   // 3. Momentum (Eqs. 3, 16, with the correction B): du/dt = div(sigma) / rho + g.
   computeStressDivergence(ps, nl, sigma_, B_, R_, as_, accel_);
 
-  // 4. Kick, then drift with the new velocity; the clamp holds its particles at rest.
+  // 4. Kick, then drift with the new velocity; the clamp holds its particles at rest. The
+  //    damping term -c u of quasi-static runs (method.damping) is taken implicitly,
+  //    u_{n+1} = (u_n + dt a) / (1 + c dt), so it is stable for any rate.
   ps.dropImages();
+  const Real damp = 1 / (1 + w.scene.method.damping * dt);
   for (Index i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::elastic) continue;
     if (sol.clamped[i]) {
       ps.v[i] = Vec2::Zero();
       continue;
     }
-    ps.v[i] += dt * (accel_[i] + g);
+    ps.v[i] = damp * (ps.v[i] + dt * (accel_[i] + g));
     ps.x[i] += dt * ps.v[i];
   }
   w.t += dt;

@@ -1,5 +1,8 @@
 #include "mitralsph/sim/frame_output.hpp"
 
+#include "mitralsph/sim/body_metrics.hpp"
+#include "mitralsph/sim/probe_sampling.hpp"
+
 namespace mitralsph {
 
 std::map<std::string, int> kindCodes() {
@@ -38,9 +41,21 @@ void writeFrame(ResultWriter& out, const World& w, const std::vector<Vec2>& body
     f.stress = stress;
   }
   out.writeFrame(f);
-  for (std::size_t b = 0; b < w.scene.bodies.size(); ++b)
-    out.appendBodySample(w.scene.bodies[b].name,
-                         {w.t, b < body_forces.size() ? body_forces[b] : Vec2::Zero()});
+  for (std::size_t b = 0; b < w.scene.bodies.size(); ++b) {
+    BodySample sample;
+    sample.time = w.t;
+    sample.force = b < body_forces.size() ? body_forces[b] : Vec2::Zero();
+    const BodyMetrics m = measureBody(w, static_cast<int>(b));
+    sample.solid = m.solid;
+    sample.tip = m.tip;
+    sample.max_von_mises = m.max_von_mises;
+    sample.kinetic_energy = m.kinetic;
+    sample.elastic_energy = m.elastic;
+    out.appendBodySample(w.scene.bodies[b].name, sample);
+  }
+  const std::vector<ProbeSample> probes = sampleProbes(w);
+  for (std::size_t k = 0; k < probes.size(); ++k)
+    out.appendProbeSample(w.scene.probes[k].name, probes[k]);
 }
 
 }  // namespace mitralsph

@@ -34,6 +34,23 @@ struct FrameData {
 struct BodySample {
   Real time = 0;
   Vec2 force = Vec2::Zero();  // the fluid's force on the body, N/m (2D: per unit depth)
+  // Elastic bodies (solid = true) also write tip, max_von_mises and energy.
+  bool solid = false;
+  Vec2 tip = Vec2::Zero();  // m: the tip particle's position (sim/body_metrics.hpp)
+  Real max_von_mises = 0;   // Pa
+  Real kinetic_energy = 0;  // J/m (per unit depth)
+  Real elastic_energy = 0;  // J/m
+};
+
+// One sample of a probe's time series (scene.hpp Probe): a point's pressure and velocity, or
+// a section's flow rate.
+struct ProbeSample {
+  enum class Type { point, section };
+  Type type = Type::point;
+  Real time = 0;
+  Real pressure = 0;             // Pa
+  Vec2 velocity = Vec2::Zero();  // m/s
+  Real flow_rate = 0;            // m^2/s
 };
 
 class ResultWriter {
@@ -54,7 +71,10 @@ class ResultWriter {
   // Writes /snapshots/NNNNNN (NNNNNN = frameCount()) and flushes; updates the .xmf sidecar.
   int writeFrame(const FrameData& frame);
   int frameCount() const;
+  // Appends to /bodies/NAME (created at the first sample with that sample's columns).
   void appendBodySample(const std::string& body, const BodySample& sample);
+  // Appends to /probes/NAME: time, pressure, velocity (points) or time, flow_rate (sections).
+  void appendProbeSample(const std::string& probe, const ProbeSample& sample);
   void writeDiagnosis(const Diagnosis& d);
   void flush();
   void close();

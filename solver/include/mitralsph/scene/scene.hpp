@@ -154,6 +154,7 @@ struct Scene {
   Resolution resolution;
   TimeSettings time;
   Method method;
+  std::vector<Probe> probes;
   nlohmann::json source;  // the full scene as run (defaults filled in)
 };
 

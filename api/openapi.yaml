@@ -19,6 +19,7 @@ tags:
   - name: jobs
   - name: results
   - name: scene
+  - name: studies
   - name: system
 paths:
   /v1/jobs:
@@ -266,6 +267,120 @@ paths:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+  /v1/studies:
+    post:
+      tags: [studies]
+      operationId: createStudy
+      summary: Create a parameter study (every variant is validated before any job is queued)
+      description: |
+        `sweep` runs the grid of every combination (the first pointer varies slowest);
+        `variants` runs the listed assignments. Pointers (RFC 6901) address the scene with
+        defaults filled in (`GET /v1/scene/defaults`), so `/bodies/0/material/shear_modulus`
+        works with `base: {}`; a pointer the filled scene lacks is refused. Each variant becomes
+        an ordinary job tagged `study:ID` (plus `tags`), with `priority` and `limits`. A
+        variant that is not a runnable job is a 422 whose `errors` point at the value that made
+        it so (`/sweep/~1fluid~1viscosity/2`, `/variants/3/~1fluid~1viscosity`) or into `/base`,
+        and carries `variant` (its index) and `values`; nothing is queued then.
+      parameters:
+        - name: Idempotency-Key
+          in: header
+          required: false
+          description: |
+            A retried creation with the same key and body returns the same study (header
+            `Idempotent-Replayed: true`) and queues nothing; the same key with another body is 422.
+          schema: {type: string, minLength: 1, maxLength: 255}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/StudyRequest'}
+            examples:
+              shear_modulus:
+                value:
+                  base: {time: {end: 0.25}, resolution: {dx: 0.001}}
+                  sweep: {/bodies/0/material/shear_modulus: [120000, 380000, 1200000]}
+              grid:
+                value:
+                  base: {bodies: [], resolution: {dx: 0.002}, time: {end: 0.02}}
+                  sweep:
+                    /domain/left/velocity/amplitude: [0.05, 0.1]
+                    /fluid/viscosity: [0.002, 0.004]
+      responses:
+        '201':
+          description: Created (or, with a known Idempotency-Key, the study first created with it)
+          headers:
+            Location: {schema: {type: string}, description: '/v1/studies/{id}'}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Study'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/BadRequest'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+  /v1/studies/{id}:
+    parameters:
+      - $ref: '#/components/parameters/StudyId'
+    get:
+      tags: [studies]
+      operationId: getStudy
+      summary: The study with every job's status and, for jobs that succeeded, summary numbers
+      description: |
+        Summary numbers are computed from a job's HDF5 result on the first read after it
+        succeeded and stored with the study (a finished result never changes, and the workers
+        stay free of study bookkeeping).
+      responses:
+        '200':
+          description: The study
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Study'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      tags: [studies]
+      operationId: deleteStudy
+      summary: Remove the study and its jobs (with their files)
+      responses:
+        '204': {description: Removed}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409':
+          description: Some of its jobs have not stopped (`unfinished_jobs`); cancel the study first
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+  /v1/studies/{id}/table.csv:
+    parameters:
+      - $ref: '#/components/parameters/StudyId'
+    get:
+      tags: [studies]
+      operationId: getStudyTable
+      summary: The study as CSV, one row per job
+      description: |
+        Columns: `id`, `status`, one per swept pointer (its value as JSON), `wall_s`, then for
+        each body `NAME.max_tip_displacement`, `NAME.max_opening_angle_deg`, `NAME.peak_force`,
+        and `peak_pressure_drop`. An empty cell is a number not known (the job has not
+        succeeded, or the result cannot give it; see StudySummary). RFC 4180, CRLF line ends.
+      responses:
+        '200':
+          description: The table
+          content:
+            text/csv:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/studies/{id}/cancel:
+    parameters:
+      - $ref: '#/components/parameters/StudyId'
+    post:
+      tags: [studies]
+      operationId: cancelStudy
+      summary: Cancel every job of the study that has not stopped
+      responses:
+        '200':
+          description: The study (running jobs turn `cancelled` once their workers stop)
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Study'}
+        '404': {$ref: '#/components/responses/NotFound'}
   /v1/scene/defaults:
     get:
       tags: [scene]
@@ -338,6 +453,11 @@ components:
         one; with `WWW-Authenticate: Bearer`) or 403 (the role is too low).
   parameters:
     JobId:
+      name: id
+      in: path
+      required: true
+      schema: {type: string, pattern: '^[0-9a-f]{16}$'}
+    StudyId:
       name: id
       in: path
       required: true
@@ -562,6 +682,123 @@ components:
         status: {type: string, enum: [ok, draining]}
         queued: {type: integer}
         running: {type: integer}
+    StudyRequest:
+      type: object
+      additionalProperties: false
+      required: [base]
+      oneOf:
+        - required: [sweep]
+        - required: [variants]
+      properties:
+        base:
+          type: object
+          description: the scene every variant starts from (a merge patch on the default scene)
+        sweep:
+          type: object
+          description: JSON pointer into the scene -> the values it takes (at most 256 combinations)
+          minProperties: 1
+          additionalProperties: {type: array, minItems: 1}
+        variants:
+          type: array
+          minItems: 1
+          maxItems: 256
+          items:
+            type: object
+            minProperties: 1
+            description: JSON pointer -> value
+        priority: {type: integer, minimum: -1000, maximum: 1000}
+        tags:
+          type: array
+          maxItems: 31
+          items: {type: string, minLength: 1, maxLength: 64}
+        limits: {$ref: '#/components/schemas/JobLimits'}
+    Study:
+      type: object
+      required: [id, created_at, status, parameters, variants, counts, request, jobs, links]
+      properties:
+        id: {type: string}
+        created_at: {type: string, format: date-time}
+        status:
+          type: string
+          enum: [active, finished]
+          description: finished once every job has stopped (succeeded, failed, cancelled or deleted)
+        parameters:
+          type: array
+          items: {type: string}
+          description: the swept JSON pointers, in the table's column order
+        variants: {type: integer, description: how many jobs the study creates}
+        counts:
+          type: object
+          description: 'jobs per status (deleted: removed on their own)'
+          additionalProperties: {type: integer}
+        request: {type: object, description: the body the study was created from}
+        jobs:
+          type: array
+          items: {$ref: '#/components/schemas/StudyJob'}
+        links:
+          type: object
+          properties:
+            self: {type: string}
+            table: {type: string}
+            cancel: {type: string}
+    StudyJob:
+      type: object
+      required: [id, position, status, values, progress, wall_s, error, summary, links]
+      properties:
+        id: {type: string}
+        position: {type: integer, description: the variant's index (row-major in a sweep)}
+        status:
+          type: string
+          enum: [queued, running, succeeded, failed, cancelled, deleted]
+        values: {type: object, description: JSON pointer -> this job's value}
+        progress: {type: [number, 'null']}
+        wall_s: {type: [number, 'null'], description: run time so far, s}
+        error: {description: the job's problem object when it failed}
+        summary:
+          oneOf:
+            - {$ref: '#/components/schemas/StudySummary'}
+            - {type: 'null'}
+        links:
+          type: object
+          properties:
+            job: {type: string}
+    StudySummary:
+      type: object
+      description: |
+        Computed from the job's result file. null where the file cannot give a number:
+        `peak_force` without a `/bodies/NAME/force` series; tip numbers of a body without a
+        clamp; `peak_pressure_drop` unless the scene lists two point probes (`probes` entries
+        with `type: point`) whose `/probes/NAME/pressure` series the file holds with at least
+        one finite sample (a probe with no fluid near it reads NaN).
+      required: [bodies, peak_pressure_drop, wall_s]
+      properties:
+        wall_s: {type: number, description: the job's run time, s}
+        peak_pressure_drop:
+          type: [number, 'null']
+          description: max over samples of |p1(t) - p2(t)| between the first two point probes, Pa
+        bodies:
+          type: object
+          description: body name -> its numbers
+          additionalProperties:
+            type: object
+            required: [kind, peak_force]
+            properties:
+              kind: {type: string, enum: [elastic, wall]}
+              peak_force:
+                type: [number, 'null']
+                description: max over samples of |F(t)|, the fluid's force per unit depth, N/m
+              max_tip_displacement:
+                type: [number, 'null']
+                description: |
+                  elastic bodies: max over time of |tip(t) - tip(0)|, m. The tip is
+                  `/bodies/NAME/tip` when the file has it, else the particle farthest from the
+                  clamp at t = 0, matched by id through the snapshots.
+              max_opening_angle_deg:
+                type: [number, 'null']
+                description: |
+                  elastic bodies: max over time of the angle between the chord from the clamp
+                  (the centroid of the body's particles inside the clamp at t = 0) to tip(t) and
+                  the same chord at t = 0, degrees.
     Problem:
       type: object
       description: RFC 9457 problem details

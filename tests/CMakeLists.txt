@@ -65,3 +65,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web)
   set_tests_properties(web_tests PROPERTIES LABELS web TIMEOUT 600
     ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The Python client and its CLI against a real server (pytest; installs the client in a venv).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/clients)
+  add_test(NAME client_tests
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/clients)
+  set_tests_properties(client_tests PROPERTIES LABELS e2e TIMEOUT 900
+    ENVIRONMENT "MITRALSPH_BUILD_DIR=${PROJECT_BINARY_DIR};MITRALSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

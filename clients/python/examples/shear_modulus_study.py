@@ -68,4 +68,11 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except mitralsph.ApiError as e:  # e.g. a scene this server cannot run yet
+        print(f"the server refused: {e}", file=sys.stderr)
+        sys.exit(3)
+    except mitralsph.ServerUnreachable as e:
+        print(e, file=sys.stderr)
+        sys.exit(4)

@@ -140,6 +140,8 @@ class Client:
                     if ev.type == "status" and isinstance(ev.data, dict) \
                             and ev.data.get("status") in FINAL:
                         return
+                    if deadline is not None and time.monotonic() >= deadline:
+                        raise JobTimeout(f"job {job_id}: no final status within the timeout")
                 error = StreamBroken(f"job {job_id}: the event stream ended before the job did")
             except ApiError as e:
                 if e.status not in _RETRIABLE:

@@ -7,12 +7,14 @@
 #include "http/request.hpp"
 #include "http/response.hpp"
 #include "jobs/job_service.hpp"
+#include "jobs/study_service.hpp"
 
 namespace mitralsph::server::api {
 
 struct ApiContext {
   jobs::JobService& jobs;
   http::RequestMetrics& metrics;
+  jobs::StudyService& studies;
 };
 
 // Parses a JSON request body; bad JSON or a non-JSON content type is a 4xx with a message
@@ -31,6 +33,12 @@ http::Response listSnapshots(ApiContext& c, const http::Request& r);
 http::Response getSnapshot(ApiContext& c, const http::Request& r);
 http::Response getResult(ApiContext& c, const http::Request& r);
 http::Response getResultXdmf(ApiContext& c, const http::Request& r);
+
+http::Response createStudy(ApiContext& c, const http::Request& r);
+http::Response getStudy(ApiContext& c, const http::Request& r);
+http::Response getStudyTable(ApiContext& c, const http::Request& r);
+http::Response cancelStudy(ApiContext& c, const http::Request& r);
+http::Response deleteStudy(ApiContext& c, const http::Request& r);
 
 http::Response sceneDefaults(ApiContext& c, const http::Request& r);
 http::Response checkScene(ApiContext& c, const http::Request& r);

@@ -19,7 +19,9 @@
 #include "jobs/event_hub.hpp"
 #include "jobs/job_service.hpp"
 #include "jobs/local_executor.hpp"
+#include "jobs/study_service.hpp"
 #include "storage/job_store.hpp"
+#include "storage/study_store.hpp"
 
 namespace mitralsph::server::app {
 
@@ -56,8 +58,10 @@ bool prepareDataFolder(const std::filesystem::path& dir) {
 int runServer(const Options& o) {
   if (!prepareDataFolder(o.data)) return 1;
   std::unique_ptr<storage::JobStore> store;
+  std::unique_ptr<storage::StudyStore> study_store;
   try {
     store = std::make_unique<storage::JobStore>(o.data / "mitralsph.sqlite3");
+    study_store = std::make_unique<storage::StudyStore>(o.data / "mitralsph.sqlite3");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mitralsph-server: %s\n", e.what());
     return 1;
@@ -79,7 +83,8 @@ int runServer(const Options& o) {
   service.setExecutor(&executor);
 
   http::RequestMetrics metrics;
-  api::ApiContext context{service, metrics};
+  jobs::StudyService studies(service, *study_store);
+  api::ApiContext context{service, metrics, studies};
   http::Router router(api::buildRoutes(context), api::problemResponse);
 
   http::HttpLimits limits;

@@ -79,6 +79,12 @@ SubmitResult JobService::submit(const json& body, const std::optional<std::strin
   if (draining_)
     throw ServiceError(ErrorKind::unavailable,
                        "The server is shutting down and takes no new jobs; retry shortly.");
+  std::optional<storage::IdempotencyKey> idem;
+  if (key) idem = storage::IdempotencyKey{*key, bodyHash(body)};
+  return enqueue(prepare(body), idem, tenant);
+}
+
+storage::NewJob JobService::prepare(const json& body) const {
   const JobRequest request = parseJobRequest(body);
   const CheckedScene checked = checkSceneOrThrow(request.scene, "/scene", true);
 
@@ -97,8 +103,6 @@ SubmitResult JobService::submit(const json& body, const std::optional<std::strin
   }
 
   storage::NewJob job;
-  job.id = newJobId();
-  job.tenant = tenant;
   job.priority = request.priority;
   job.tags = request.tags;
   job.limits = request.limits;
@@ -106,9 +110,17 @@ SubmitResult JobService::submit(const json& body, const std::optional<std::strin
   job.end_time = checked.scene.time.end;
   job.particles = checked.estimate.particles;
   job.memory_bytes = checked.estimate.memory_bytes;
-  std::optional<storage::IdempotencyKey> idem;
-  if (key) idem = storage::IdempotencyKey{*key, bodyHash(body)};
+  return job;
+}
 
+SubmitResult JobService::enqueue(storage::NewJob job,
+                                 const std::optional<storage::IdempotencyKey>& idem,
+                                 const std::string& tenant) {
+  if (draining_)
+    throw ServiceError(ErrorKind::unavailable,
+                       "The server is shutting down and takes no new jobs; retry shortly.");
+  job.id = newJobId();
+  job.tenant = tenant;
   auto out = store_.insert(job, idem);
   if (out.key_mismatch)
     throw ServiceError(ErrorKind::idempotency_mismatch,

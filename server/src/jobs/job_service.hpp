@@ -56,6 +56,11 @@ class JobService : public JobLifecycle {
 
   SubmitResult submit(const nlohmann::json& body, const std::optional<std::string>& idempotency_key,
                       const std::string& tenant);
+  // Validates and sizes a job request, queuing nothing (a study checks every variant before it
+  // queues any); enqueue() then queues what prepare() returned.
+  storage::NewJob prepare(const nlohmann::json& body) const;
+  SubmitResult enqueue(storage::NewJob job, const std::optional<storage::IdempotencyKey>& key,
+                       const std::string& tenant);
   nlohmann::json checkScene(const nlohmann::json& scene) const;
   Job get(const std::string& id, const std::string& tenant);
   JobListPage list(const ListQuery& q);

@@ -53,7 +53,10 @@ RunReport runSimulation(const JobTicket& t, const LocalRunSettings& settings, st
         storageProblem("cannot create the job folder " + t.folder.string() + ": " + ec.message()),
         0);
   try {
-    const Scene scene = loadScene(t.scene);
+    // The stored scene is already filled in; merging it on the defaults again (loadScene)
+    // would bring back what it lacks on purpose, such as the fluid of a solid-only scene.
+    if (auto problems = validateScene(t.scene); !problems.empty()) throw SceneError(problems);
+    const Scene scene = sceneFromJson(t.scene);
     RunOptions options;
     options.output = t.result;
     options.threads = settings.threads_per_job;

@@ -8,7 +8,7 @@ namespace mitralsph::server::storage {
 namespace {
 
 // Append only: a released migration is never edited.
-constexpr std::array<std::string_view, 2> kMigrations = {
+constexpr std::array<std::string_view, 3> kMigrations = {
     R"sql(
 CREATE TABLE jobs (
   seq INTEGER PRIMARY KEY AUTOINCREMENT,
@@ -87,6 +87,35 @@ CREATE TABLE tenant_usage (
   day TEXT NOT NULL,
   particle_steps REAL NOT NULL DEFAULT 0,
   PRIMARY KEY (tenant, day)
+);
+)sql",
+    // Parameter studies: a study owns the jobs it created, one per variant (position in the
+    // grid), with the values it swept and, once computed, the job's summary numbers.
+    R"sql(
+CREATE TABLE studies (
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT NOT NULL UNIQUE,
+  tenant TEXT NOT NULL DEFAULT '',
+  request TEXT NOT NULL,
+  parameters TEXT NOT NULL,
+  variants INTEGER NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE TABLE study_jobs (
+  study_id TEXT NOT NULL,
+  position INTEGER NOT NULL,
+  job_id TEXT NOT NULL,
+  assignment TEXT NOT NULL,
+  summary TEXT,
+  PRIMARY KEY (study_id, position)
+);
+CREATE TABLE study_keys (
+  tenant TEXT NOT NULL,
+  key TEXT NOT NULL,
+  body_hash TEXT NOT NULL,
+  study_id TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  PRIMARY KEY (tenant, key)
 );
 )sql",
 };

@@ -1,0 +1,38 @@
+"""The example study script, run as a user would (the venv's python) against a real server.
+Its default base is the leaflet in the fluid, which the server refuses until the
+fluid-structure coupling lands; here it runs on the solid-only plate, which exercises the
+same API calls, the study table and the plot."""
+import json
+import subprocess
+
+from client_support import SOURCE_DIR, plate_scene
+
+SCRIPT = SOURCE_DIR / "clients" / "python" / "examples" / "shear_modulus_study.py"
+
+
+def test_shear_modulus_study_plots_opening_against_g(venv, server, tmp_path):
+    base = tmp_path / "plate.json"
+    base.write_text(json.dumps(plate_scene(end=0.2)))
+    out = tmp_path / "opening.png"
+    r = subprocess.run([str(venv / "bin" / "python"), str(SCRIPT),
+                        "--url", f"http://127.0.0.1:{server.port}", "--base", str(base),
+                        "--end", "0", "--dx", "0", "--g-min", "3e5", "--g-max", "3e6",
+                        "--points", "3", "-o", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    print(r.stdout, r.stderr)
+    assert r.returncode == 0, r.stderr
+    lines = [l for l in r.stdout.splitlines() if l.startswith("G =")]
+    assert len(lines) == 3
+    g = [float(l.split()[2]) for l in lines]
+    angle = [float(l.split("=")[2].split()[0]) for l in lines]
+    # Printed with 4 significant digits: a decade in log-spaced steps.
+    for got, want in zip(g, (3e5, 3e5 * 10 ** 0.5, 3e6)):
+        assert abs(got - want) <= 5e-4 * want
+    # A stiffer plate opens less, and by much: over a decade of G, the sag of a linear
+    # cantilever under a fixed load falls tenfold; the run must show most of that (> 4x).
+    assert angle[0] > angle[1] > angle[2] > 0
+    assert angle[0] / angle[2] > 4
+    assert out.stat().st_size > 5000
+    table = (tmp_path / "opening.csv").read_text().splitlines()
+    assert table[0].startswith("id,status,/bodies/0/material/shear_modulus,wall_s,")
+    assert len(table) == 4 and all(",succeeded," in row for row in table[1:])

@@ -43,6 +43,8 @@ if(MITRALSPH_BUILD_TESTS)
   if(SERVER_TEST_SOURCES)
     add_executable(mitralsph_server_tests ${SERVER_TEST_SOURCES})
     target_link_libraries(mitralsph_server_tests PRIVATE mitralsph_server_core GTest::gtest_main)
+    target_compile_definitions(mitralsph_server_tests PRIVATE
+                               MITRALSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(mitralsph_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   endif()
 endif()

@@ -98,12 +98,21 @@ Response jobEvents(ApiContext& c, const Request& r) {
                        "The server has its maximum of " +
                            std::to_string(c.jobs.config().max_event_streams) +
                            " open event streams; retry shortly or poll the job.");
+  const long per_tenant = c.jobs.config().max_event_streams_per_tenant;
+  auto slot = c.jobs.streamSlots().acquire(r.tenant, per_tenant);
+  if (!slot)
+    throw ServiceError(ErrorKind::too_many_requests,
+                       "This tenant has its maximum of " + std::to_string(per_tenant) +
+                           " open event streams; close one, or poll the job.",
+                       {}, {{"limit", "event_streams_per_tenant"}});
   Response res;
   res.status = 200;
   const bool ndjson =
       r.header("accept").value_or("").find("application/x-ndjson") != std::string::npos;
-  res.stream = std::make_shared<JobEventStream>(
+  auto stream = std::make_shared<JobEventStream>(
       c.jobs, id, last, ndjson ? JobEventStream::Format::ndjson : JobEventStream::Format::sse);
+  stream->holdWhileOpen(std::move(slot));
+  res.stream = std::move(stream);
   res.headers.set("Content-Type", ndjson ? "application/x-ndjson" : "text/event-stream");
   res.headers.set("X-Accel-Buffering", "no");
   return res;

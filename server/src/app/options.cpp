@@ -30,6 +30,15 @@ constexpr const char* kUsage = R"(usage: mitralsph-server [options]
   --shutdown-grace-s S        wait for answers in flight on SIGTERM (default 10)
   --max-connections N         open connections at most (default 512)
   --max-event-streams N       open event streams at most (default 256; then 429)
+  --auth required|off         bearer tokens (default off, allowed on loopback only)
+  --tls-cert FILE             serve HTTPS with this PEM certificate chain ...
+  --tls-key FILE              ... and this PEM private key
+  --header-timeout-s S        time to send the request headers (default 10)
+  --max-connections-per-address N   open connections from one address (default 128)
+  --max-event-streams-per-tenant N  open event streams of one tenant (default 32)
+  --quota-active-jobs N       queued plus running jobs of one tenant (default 200; 0 none)
+  --quota-particle-steps-per-day N  estimated particle-steps one tenant may submit a UTC
+                              day (default 0: none)
 
  with --executor slurm (deploy/README.md; --data must be on storage the nodes share):
   --slurm-partition NAME      sbatch --partition (default: the cluster's default)
@@ -104,6 +113,26 @@ std::optional<Options> parseOptions(const std::vector<std::string>& args, std::s
       {"--shutdown-grace-s", nonNegative(o.shutdown_grace_s)},
       {"--max-connections", positive(o.max_connections)},
       {"--max-event-streams", positive(o.max_event_streams)},
+      {"--auth",
+       [&](const std::string& v) {
+         o.auth = v;
+         return v == "required" || v == "off";
+       }},
+      {"--tls-cert",
+       [&](const std::string& v) {
+         o.tls_cert = v;
+         return !v.empty();
+       }},
+      {"--tls-key",
+       [&](const std::string& v) {
+         o.tls_key = v;
+         return !v.empty();
+       }},
+      {"--header-timeout-s", positive(o.header_timeout_s)},
+      {"--max-connections-per-address", positive(o.max_connections_per_address)},
+      {"--max-event-streams-per-tenant", positive(o.max_event_streams_per_tenant)},
+      {"--quota-active-jobs", nonNegative(o.quota_active_jobs)},
+      {"--quota-particle-steps-per-day", nonNegative(o.quota_particle_steps_per_day)},
       {"--slurm-partition",
        [&](const std::string& v) {
          o.slurm_partition = v;
@@ -158,6 +187,10 @@ std::optional<Options> parseOptions(const std::vector<std::string>& args, std::s
                 (key == "--executor" ? " (local or slurm)" : "") + "\n";
       return std::nullopt;
     }
+  }
+  if (o.tls_cert.empty() != o.tls_key.empty()) {
+    message = "--tls-cert and --tls-key go together\n";
+    return std::nullopt;
   }
   return o;
 }

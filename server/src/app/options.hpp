@@ -27,6 +27,14 @@ struct Options {
   double shutdown_grace_s = 10;
   int max_connections = 512;
   long max_event_streams = 256;
+  // Security (issue 8): tokens, TLS, hostile clients, quotas.
+  std::string auth = "off";                 // "required" or "off" (off only on a loopback address)
+  std::filesystem::path tls_cert, tls_key;  // both set: HTTPS
+  double header_timeout_s = 10;
+  int max_connections_per_address = 128;
+  long max_event_streams_per_tenant = 32;
+  long quota_active_jobs = 200;             // 0: none
+  double quota_particle_steps_per_day = 0;  // 0: none
   // --executor slurm (deploy/README.md)
   std::string slurm_partition, slurm_account, slurm_extra;
   int slurm_max_running = 0;  // 0: no cap

@@ -12,8 +12,11 @@
 #include <iostream>
 #include <thread>
 
+#include "api/authentication.hpp"
 #include "api/problem_mapping.hpp"
 #include "api/routes.hpp"
+#include "app/security_setup.hpp"
+#include "auth/authenticator.hpp"
 #include "app/executor_setup.hpp"
 #include "http/http_server.hpp"
 #include "jobs/event_hub.hpp"
@@ -21,6 +24,7 @@
 #include "jobs/local_executor.hpp"
 #include "jobs/study_service.hpp"
 #include "storage/job_store.hpp"
+#include "storage/tenant_store.hpp"
 #include "storage/study_store.hpp"
 
 namespace mitralsph::server::app {
@@ -56,11 +60,24 @@ bool prepareDataFolder(const std::filesystem::path& dir) {
 }  // namespace
 
 int runServer(const Options& o) {
+  if (std::string why; !authModeAllowed(o, why)) {
+    std::fprintf(stderr, "mitralsph-server: %s\n", why.c_str());
+    return 2;
+  }
+  std::shared_ptr<boost::asio::ssl::context> tls;
+  try {
+    tls = loadTls(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mitralsph-server: %s\n", e.what());
+    return 1;
+  }
   if (!prepareDataFolder(o.data)) return 1;
+  std::unique_ptr<storage::TenantStore> tenants;
   std::unique_ptr<storage::JobStore> store;
   std::unique_ptr<storage::StudyStore> study_store;
   try {
     store = std::make_unique<storage::JobStore>(o.data / "mitralsph.sqlite3");
+    tenants = std::make_unique<storage::TenantStore>(o.data / "mitralsph.sqlite3");
     study_store = std::make_unique<storage::StudyStore>(o.data / "mitralsph.sqlite3");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mitralsph-server: %s\n", e.what());
@@ -71,7 +88,10 @@ int runServer(const Options& o) {
   config.max_job_memory_mb = o.max_job_memory_mb;
   config.progress_interval_s = o.progress_interval_s;
   config.max_event_streams = o.max_event_streams;
+  config.max_event_streams_per_tenant = o.max_event_streams_per_tenant;
   jobs::JobService service(*store, storage::JobFiles(o.data), hub, config);
+  jobs::Quotas quotas(*tenants, {o.quota_active_jobs, o.quota_particle_steps_per_day});
+  service.setQuotas(&quotas);
 
   std::string executor_error;
   const std::unique_ptr<jobs::Executor> executor_owner = makeExecutor(o, executor_error);
@@ -86,6 +106,8 @@ int runServer(const Options& o) {
   jobs::StudyService studies(service, *study_store);
   api::ApiContext context{service, metrics, studies};
   http::Router router(api::buildRoutes(context), api::problemResponse);
+  auth::Authenticator authenticator(*tenants);
+  router.use(api::authenticationMiddleware(o.auth == "required" ? &authenticator : nullptr));
 
   http::HttpLimits limits;
   limits.max_body_bytes = o.max_body_bytes;
@@ -94,10 +116,12 @@ int runServer(const Options& o) {
   limits.write_timeout = ms(o.write_timeout_s);
   limits.heartbeat = ms(o.heartbeat_s);
   limits.max_connections = static_cast<std::size_t>(o.max_connections);
+  limits.header_timeout = ms(o.header_timeout_s);
+  limits.max_connections_per_address = static_cast<std::size_t>(o.max_connections_per_address);
   limits.handler_threads = o.handler_threads;
 
   boost::asio::io_context ioc(o.io_threads);
-  http::HttpServer server(ioc, router, limits, metrics, api::problemResponse);
+  http::HttpServer server(ioc, router, limits, metrics, api::problemResponse, tls);
   boost::asio::ip::tcp::endpoint endpoint;
   try {
     endpoint = server.listen(o.listen, o.port);
@@ -120,6 +144,7 @@ int runServer(const Options& o) {
   std::vector<std::jthread> io_threads;
   for (int i = 0; i < o.io_threads; ++i) io_threads.emplace_back([&ioc] { ioc.run(); });
 
+  std::fprintf(stderr, "mitralsph-server: %s, auth %s\n", tls ? "HTTPS" : "HTTP", o.auth.c_str());
   std::cout << "listening on " << endpoint.address().to_string() << ":" << endpoint.port()
             << std::endl;
 

@@ -9,6 +9,7 @@
 #include "jobs/errors.hpp"
 #include "jobs/job_request.hpp"
 #include "jobs/page_token.hpp"
+#include "jobs/scene_size_guard.hpp"
 #include "mitralsph/io/frame_export.hpp"
 #include "mitralsph/scene/scene_json.hpp"
 
@@ -38,10 +39,12 @@ struct CheckedScene {
 
 // `for_run`: also refuse valid scenes the solver cannot run yet, so nothing is queued that
 // would only fail (a check of a scene reports validity alone).
-CheckedScene checkSceneOrThrow(const json& patch, const std::string& prefix, bool for_run) {
+CheckedScene checkSceneOrThrow(const json& patch, const std::string& prefix, bool for_run,
+                               double max_mb) {
   try {
     CheckedScene c{loadScene(patch), {}};
     if (for_run) checkRunnable(c.scene);
+    refuseHugeLattice(c.scene, max_mb, prefix);
     c.estimate = estimateScene(c.scene);
     return c;
   } catch (const SceneError& e) {
@@ -86,7 +89,8 @@ SubmitResult JobService::submit(const json& body, const std::optional<std::strin
 
 storage::NewJob JobService::prepare(const json& body) const {
   const JobRequest request = parseJobRequest(body);
-  const CheckedScene checked = checkSceneOrThrow(request.scene, "/scene", true);
+  const CheckedScene checked =
+      checkSceneOrThrow(request.scene, "/scene", true, config_.max_job_memory_mb);
 
   double cap_mb = config_.max_job_memory_mb;
   if (request.limits.memory_mb > 0) cap_mb = std::min(cap_mb, request.limits.memory_mb);
@@ -110,6 +114,8 @@ storage::NewJob JobService::prepare(const json& body) const {
   job.end_time = checked.scene.time.end;
   job.particles = checked.estimate.particles;
   job.memory_bytes = checked.estimate.memory_bytes;
+  job.particle_steps = static_cast<double>(checked.estimate.particles) *
+                       static_cast<double>(checked.estimate.steps_estimate);
   return job;
 }
 
@@ -121,7 +127,11 @@ SubmitResult JobService::enqueue(storage::NewJob job,
                        "The server is shutting down and takes no new jobs; retry shortly.");
   job.id = newJobId();
   job.tenant = tenant;
+  // Held until the job is stored and charged, so two submissions cannot share one slot.
+  std::unique_lock<std::mutex> admitted;
+  if (quotas_) admitted = quotas_->admit(tenant, job.particle_steps);
   auto out = store_.insert(job, idem);
+  if (quotas_ && !out.replayed && !out.key_mismatch) quotas_->charge(tenant, job.particle_steps);
   if (out.key_mismatch)
     throw ServiceError(ErrorKind::idempotency_mismatch,
                        "This Idempotency-Key was used with another body; use a new key for a "
@@ -139,7 +149,7 @@ json JobService::checkScene(const json& scene) const {
   if (!scene.is_object())
     throw ServiceError(ErrorKind::invalid_scene, "The scene must be a JSON object.",
                        {{"", "", "type", "expected an object"}});
-  const CheckedScene c = checkSceneOrThrow(scene, "", false);
+  const CheckedScene c = checkSceneOrThrow(scene, "", false, config_.max_job_memory_mb);
   const double mb = c.estimate.memory_bytes / (1024.0 * 1024.0);
   return {{"scene", c.scene.source},
           {"particles", c.estimate.particles},

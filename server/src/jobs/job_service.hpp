@@ -13,6 +13,8 @@
 
 #include "jobs/event_hub.hpp"
 #include "jobs/executor.hpp"
+#include "jobs/quotas.hpp"
+#include "jobs/tenant_slots.hpp"
 #include "mitralsph/io/result_writer.hpp"
 #include "storage/job_files.hpp"
 #include "storage/job_store.hpp"
@@ -25,6 +27,7 @@ struct ServiceConfig {
   int default_page_size = 20;
   int max_page_size = 100;
   long max_event_streams = 256;  // open event streams at most (429 past it)
+  long max_event_streams_per_tenant = 32;
 };
 
 struct SubmitResult {
@@ -53,6 +56,7 @@ class JobService : public JobLifecycle {
   JobService(storage::JobStore& store, storage::JobFiles files, EventHub& hub,
              ServiceConfig config);
   void setExecutor(Executor* executor) { executor_ = executor; }
+  void setQuotas(Quotas* quotas) { quotas_ = quotas; }
 
   SubmitResult submit(const nlohmann::json& body, const std::optional<std::string>& idempotency_key,
                       const std::string& tenant);
@@ -75,6 +79,7 @@ class JobService : public JobLifecycle {
 
   std::vector<JobEvent> eventsAfter(const std::string& id, long after_id, int limit);
   EventHub& hub() { return hub_; }
+  TenantSlots& streamSlots() { return stream_slots_; }
   bool exists(const std::string& id) { return store_.get(id).has_value(); }
 
   void beginShutdown() { draining_ = true; }
@@ -110,6 +115,8 @@ class JobService : public JobLifecycle {
   EventHub& hub_;
   ServiceConfig config_;
   Executor* executor_ = nullptr;
+  Quotas* quotas_ = nullptr;
+  TenantSlots stream_slots_;
   std::atomic<bool> draining_{false};
   std::mutex live_mutex_;
   std::map<std::string, Live> live_;

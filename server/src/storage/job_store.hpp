@@ -25,6 +25,7 @@ struct NewJob {
   double end_time = 0;
   long particles = 0;
   double memory_bytes = 0;
+  double particle_steps = 0;  // the scene's estimate, charged to the tenant's quota
 };
 
 struct IdempotencyKey {

@@ -52,6 +52,13 @@ BAD_SCENES = [
     ("poisson_above_half",
      {"bodies": [{"name": "l", "kind": "elastic", "shape": LEAFLET,
                   "material": {"poisson_ratio": 0.6}}]}, "/bodies/0/material/poisson_ratio"),
+    ("damping_negative", {"method": {"damping": -1}}, "/method/damping"),
+    ("probe_name_with_slash",
+     {"probes": [{"name": "a/b", "type": "point", "at": [0.0, 0.01]}]}, "/probes/0/name"),
+    ("probe_type_unknown",
+     {"probes": [{"name": "p", "type": "line", "at": [0.0, 0.01]}]}, "/probes/0/type"),
+    ("section_without_end",
+     {"probes": [{"name": "s", "type": "section", "from": [0.0, 0.0]}]}, "/probes/0/to"),
     ("material_unknown_member",
      {"bodies": [{"name": "l", "kind": "elastic", "shape": LEAFLET,
                   "material": {"youngs_modulus": 3.6e6}}]}, "/bodies/0/material/youngs_modulus"),
@@ -125,7 +132,9 @@ def test_top_level_fields_are_optional(validator, schema):
 
 def test_default_example_is_the_full_default_scene():
     default = json.loads((SOURCE_DIR / "api" / "examples" / "default.json").read_text())
-    assert set(default) == {"fluid", "body_force", "domain", "bodies", "resolution", "time", "method"}
+    assert set(default) == {"fluid", "body_force", "domain", "bodies", "resolution", "time", "method",
+                            "probes"}
+    assert [p["name"] for p in default["probes"]] == ["upstream", "downstream", "inlet", "mid_channel"]
     assert default["bodies"][0]["name"] == "leaflet"
 
 

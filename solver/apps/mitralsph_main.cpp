@@ -188,6 +188,7 @@ int run(int argc, char** argv) {
     if (log) recorder = std::make_unique<RecordingObserver>(*log, out, frames);
     RunObserver& obs = recorder ? static_cast<RunObserver&>(*recorder) : console;
     const RunSummary s = sim->run({}, g_stop.get_token(), obs);
+    const long substeps = sim->solidSubsteps(), crossings = sim->leafletCrossings();
     sim.reset();  // closes the result file before the end is announced
     if (log) {
       nlohmann::json end = {{"event", "end"},
@@ -201,6 +202,9 @@ int run(int argc, char** argv) {
     if (!recorder) std::fprintf(stderr, "\n");
     std::printf("%ld particles, %ld steps, t = %.6g s, %.2f s wall, %.3g particle-steps/s\n",
                 s.particles, s.steps, s.sim_time, s.wall_s, s.particle_steps_per_s);
+    if (substeps > 0)
+      std::printf("elastic bodies: %ld solid sub-steps, %ld fluid particles crossed a body\n",
+                  substeps, crossings);
     switch (s.outcome) {
       case RunSummary::Outcome::finished:
         return 0;

@@ -173,11 +173,16 @@ def test_every_documented_route_exists(client, openapi):
 
 
 def test_submit_refuses_a_valid_scene_the_solver_cannot_run_yet(client, openapi):
-    # The default scene (the paper's case with its elastic leaflet) is valid, but the
-    # fluid-structure coupling has not landed: the submit is refused, nothing is queued.
+    # A compressible leaflet in the fluid is a valid scene, but the coupling runs only the
+    # paper's incompressible solid (poisson_ratio 0.5): the submit is refused, nothing is queued.
     before = client.get("/v1/jobs").json()["jobs"]
-    r = client.post("/v1/jobs", {"scene": {}})
-    p = assert_problem(r, 422, pointer="/scene/bodies/0/kind")
+    r = client.post("/v1/jobs", {"scene": {"bodies": [{"name": "leaflet", "kind": "elastic",
+                                 "shape": {"type": "rectangle", "min": [0.01, 0.0],
+                                           "max": [0.0105, 0.019]},
+                                 "material": {"density": 1056.0, "shear_modulus": 1.2e6,
+                                              "poisson_ratio": 0.45,
+                                              "artificial_stress": 0.3}}]}})
+    p = assert_problem(r, 422, pointer="/scene/bodies/0/material/poisson_ratio")
     openapi.check("POST", "/v1/jobs", r)
     assert any(e.get("rule") == "not_supported" for e in p["errors"]), p
     assert client.get("/v1/jobs").json()["jobs"] == before

@@ -60,7 +60,7 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
     } else if (!std::isnan(fixed)) {
       val[0] = 1;
       rhs = fixed;
-    } else if (ps.kind[i] == Kind::fluid) {
+    } else if (isContinuum(ps.kind[i])) {  // fluid, and the solid of elastic bodies
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
         const Real r2 = nl.r[k] * nl.r[k];
@@ -72,13 +72,19 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
       }
       // (rho0 - rho*) / (rho0 dt^2) with rho* = rho + dt Drho*/Dt (Eq. 19), the density
       // error's share weighted by the relaxation (1: the paper's density-invariant source).
-      rhs = -(in.relaxation * (in.rho0 - ps.rho[i] - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
+      if (ps.kind[i] == Kind::fluid || !in.rest_density) {
+        rhs = -(in.relaxation * (in.rho0 - ps.rho[i] - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
+      } else {  // an elastic particle: its own rest density, a regular lattice without bias
+        const Real r0 = (*in.rest_density)[i];
+        rhs = -(in.relaxation * (r0 - ps.rho[i]) - in.dt * (*in.drho)[i]) / (r0 * in.dt * in.dt);
+      }
     } else {
       // Extrapolation row (walls, inlet buffer).
       const Vec2 ga = in.g - (*in.accel)[i];
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
-        if (!isFluidPhase(ps.kind[j]) || ps.owner[j] == i) continue;
+        if (!(isFluidPhase(ps.kind[j]) || ps.kind[j] == Kind::elastic) || ps.owner[j] == i)
+          continue;
         val[0] += nl.W[k];
         col[len] = ps.owner[j];
         val[len++] = -nl.W[k];

@@ -28,7 +28,6 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
   out.r.resize(np);
   out.W.resize(np);
   out.F.resize(np);
-  out.blocked.clear();
 #pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
   for (Index i = 0; i < n_query; ++i) {
     Index k = out.offset[i];
@@ -60,8 +59,7 @@ void refresh(const std::vector<Vec2>& x, Index n_query, const K& kernel, Neighbo
       nl.rij[k] = d;
       nl.r[k] = r;
       nl.W[k] = kernel.W(r);
-      // A pair blocked by a thin body (leaflet_guard) stays without a gradient.
-      nl.F[k] = r > 0 && (nl.blocked.empty() || !nl.blocked[k]) ? kernel.dWdr(r) / r : 0;
+      nl.F[k] = r > 0 ? kernel.dWdr(r) / r : 0;
     }
   }
 }

@@ -27,7 +27,19 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 a = Vec2::Zero();
-    if (ps.kind[i] == Kind::fluid) {
+    if (ps.kind[i] == Kind::elastic) {
+      // The fluid's viscous traction on a solid particle: the same pair term, over the fluid
+      // neighbours only (inside the body the deviatoric stress acts instead).
+      const Vec2 ui = ps.v[i];
+      const Real rhoi = ps.rho[i];
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.j[k];
+        if (!isFluidPhase(ps.kind[j])) continue;
+        const Real r2 = nl.r[k] * nl.r[k];
+        const Real rs = rhoi + ps.rho[j];
+        a += (4 * ps.m[j] * 2 * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * (ui - ps.v[j]);
+      }
+    } else if (ps.kind[i] == Kind::fluid) {
       const Vec2 ui = ps.v[i];
       const Real rhoi = ps.rho[i];
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
@@ -56,7 +68,7 @@ void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Real s = 0;
-    if (ps.kind[i] == Kind::fluid) {
+    if (isContinuum(ps.kind[i])) {
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
         s += ps.m[j] / ps.rho[j] * nl.F[k] * (u[i] - u[j]).dot(nl.rij[k]);
@@ -74,12 +86,12 @@ void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 a = Vec2::Zero();
-    if (ps.kind[i] == Kind::fluid && difference) {
+    if (isContinuum(ps.kind[i]) && difference) {
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
         a -= (ps.m[j] / ps.rho[j] * (ps.p[j] - ps.p[i]) * nl.F[k] / ps.rho[i]) * nl.rij[k];
       }
-    } else if (ps.kind[i] == Kind::fluid) {
+    } else if (isContinuum(ps.kind[i])) {
       const Real pi = ps.p[i] / (ps.rho[i] * ps.rho[i]);
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];

@@ -13,7 +13,11 @@ void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
       Vec2 gradC = Vec2::Zero();
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
-        const Real f = nl.W[k] / sp.W_dx;
+        // The anti-clustering term (R f^4, f = W / W(dx)) belongs to pairs on the fluid's own
+        // lattice: an elastic body's finer lattice sits closer than dx by construction, and
+        // the term would push the fluid off the body (the leaflet's neighbours rarefied by
+        // 10% within 0.04 s).
+        const Real f = ps.kind[j] == Kind::elastic ? 0 : nl.W[k] / sp.W_dx;
         const Real f2 = f * f;
         gradC += (ps.m[j] / ps.rho[j] * (1 + R * f2 * f2) * nl.F[k]) * nl.rij[k];
       }

@@ -11,11 +11,32 @@ void applyOrder(V& vec, const std::vector<Index>& order) {
   vec.swap(out);
 }
 
+template <class V>
+void compact(V& vec, const std::vector<char>& remove) {
+  std::size_t w = 0;
+  for (std::size_t r = 0; r < remove.size(); ++r)
+    if (!remove[r]) vec[w++] = vec[r];
+  vec.resize(w);
+}
+
 }  // namespace
 
 void SolidState::permute(const std::vector<Index>& order) {
   if (empty()) return;
   applyOrder(S, order), applyOrder(x0, order), applyOrder(clamped, order);
+  applyOrder(column, order), applyOrder(v_end, order);
+}
+
+void SolidState::removeReal(const std::vector<char>& remove) {
+  if (empty()) return;
+  compact(S, remove), compact(x0, remove), compact(clamped, remove);
+  compact(column, remove), compact(v_end, remove);
+}
+
+void SolidState::resize(Index n) {
+  if (empty()) return;
+  S.resize(n), x0.resize(n, Vec2::Zero()), clamped.resize(n, 0);
+  column.resize(n, -1), v_end.resize(n, Vec2::Zero());
 }
 
 }  // namespace mitralsph

@@ -3,7 +3,9 @@
 // test keeps the two identical. The probes give what cardiovascular engineers report: the
 // transvalvular pressure drop (1 cm upstream of the leaflet, x = 0, and 2 cm downstream of
 // its downstream face, x = 0.0305, at mid-height) and the flow rate just past the inlet and
-// at mid-channel.
+// at mid-channel. The leaflet has its own spacing, 0.125 mm: 4 solid particles across its
+// 0.5 mm thickness in the 0.5 mm fluid (the solid's stress needs the resolution across the
+// thickness; the fluid's pressure is smooth on the leaflet's scale).
 #include "mitralsph/scene/scene_json.hpp"
 
 namespace mitralsph {
@@ -28,6 +30,7 @@ const nlohmann::json& defaultSceneJson() {
     {
       "name": "leaflet",
       "kind": "elastic",
+      "dx": 0.000125,
       "shape": {"type": "rectangle", "min": [0.01, 0.0], "max": [0.0105, 0.019]},
       "material": {
         "density": 1056.0,

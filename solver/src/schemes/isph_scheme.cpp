@@ -1,16 +1,27 @@
 #include "mitralsph/schemes/isph_scheme.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
+#include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/operators/body_force.hpp"
+#include "mitralsph/operators/coupling_operators.hpp"
 #include "mitralsph/operators/fluid_operators.hpp"
 #include "mitralsph/operators/particle_shifting.hpp"
+#include "mitralsph/schemes/solid_substepper.hpp"
 
 namespace mitralsph {
 
 IsphScheme::IsphScheme(const World& w)
-    : mu_(w.scene.fluid ? w.scene.fluid->viscosity : 0), rho0_(w.disc.rho0) {}
+    : mu_(w.scene.fluid ? w.scene.fluid->viscosity : 0), rho0_(w.disc.rho0) {
+  if (!w.scene.fluid || w.solid.empty()) return;
+  solid_ = std::make_unique<SolidSubstepper>(w);
+  for (const Body& b : w.scene.bodies)
+    body_density_.push_back(b.material ? b.material->density : rho0_);
+}
+
+IsphScheme::~IsphScheme() = default;
 
 StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   ParticleSet& ps = w.ps;
@@ -23,8 +34,15 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
     for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t);
   w.rebuildNeighbourhood();
   const NeighborList& nl = w.nl;
-  computeDensity(ps, nl, w.W0(), rho0_, ps.rho);
   const Index n = ps.n_real;
+  if (solid_) {
+    // Which side of each thin body the fluid near it is on, to count crossings.
+    sideOfSurfaces(ps, buildMidSurfaces(ps, w.solid), 2 * w.disc.h, side_before_);
+    restDensities(ps, body_density_, rho0_, rest_);
+    computeContinuumDensity(ps, nl, w.W0(), rest_, ps.rho);
+  } else {
+    computeDensity(ps, nl, w.W0(), rho0_, ps.rho);
+  }
 
   // 1. Predictor (Eqs. 14, 17): u* = u_t + dt (T_f + g) for the fluid; boundaries keep
   //    their prescribed velocity.
@@ -34,6 +52,15 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   u_star_.resize(ps.size());
   for (Index i = 0; i < n; ++i)
     u_star_[i] = ps.kind[i] == Kind::fluid ? ps.v[i] + dt * (visc_[i] + g) : ps.v[i];
+  if (solid_) {
+    // The solid's predicted velocity adds its elastic acceleration at x_n (from the velocity
+    // it ended the last sub-step with); the clamp holds.
+    const std::vector<Vec2>& a_el = solid_->elasticAcceleration(w);
+    for (Index i = 0; i < n; ++i)
+      if (ps.kind[i] == Kind::elastic)
+        u_star_[i] = w.solid.clamped[i] ? Vec2(Vec2::Zero())
+                                        : Vec2(w.solid.v_end[i] + dt * (visc_[i] + g + a_el[i]));
+  }
   ps.syncImages(u_star_);
 
   // 2. Intermediate density from continuity (Eq. 19).
@@ -59,6 +86,7 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   in.drho = &drho_;
   in.dirichlet = &dirichlet_;
   in.accel = &accel_;
+  if (solid_) in.rest_density = &rest_;
   report.pressure = pressure_.solve(ps, nl, in, w.layout_unchanged);
   if (!report.pressure.converged) return report;
 
@@ -67,6 +95,15 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   computePressureAcceleration(ps, nl, w.scene.method.pressure_gradient, dp_);
   for (Index i = 0; i < n; ++i)
     if (ps.kind[i] == Kind::fluid) ps.v[i] += dt * dp_[i];
+  if (solid_) {
+    // The solid over the step: sub-steps of its deviatoric stress, holding the fluid's
+    // pressure and viscous accelerations and the body force.
+    for (Index i = 0; i < n; ++i) dp_[i] += visc_[i] + g;
+    // (advance() starts the solid from its velocity at the end of the last sub-step, not u*.)
+    report.solid_substeps =
+        std::max(1, static_cast<int>(std::ceil(dt / solid_->timeStep() - 1e-9)));
+    solid_->advance(w, dt, report.solid_substeps, dp_);
+  }
   ps.syncImages(ps.v);
   if (want_forces)
     report.body_forces = fluidForceOnBodies(ps, nl, vp, static_cast<int>(w.scene.bodies.size()));
@@ -90,6 +127,10 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
       ps.x[i] += 0.5 * dt * (ps.v[i] + u_old_[i]);
   }
   ps.dropImages();
+  if (solid_) {
+    sideOfSurfaces(ps, buildMidSurfaces(ps, w.solid), 2 * w.disc.h, side_after_);
+    report.crossings = countCrossings(side_before_, side_after_);
+  }
 
   // 6. Boundaries after the move: periodic wrap, symmetry reflection, buffer exchange.
   w.images.wrapReal(ps);
@@ -102,7 +143,11 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
       remove_.push_back(0);
     }
   }
-  if (std::find(remove_.begin(), remove_.end(), 1) != remove_.end()) ps.removeReal(remove_);
+  w.solid.resize(ps.n_real);
+  if (std::find(remove_.begin(), remove_.end(), 1) != remove_.end()) {
+    ps.removeReal(remove_);
+    w.solid.removeReal(remove_);
+  }
   w.t += dt;
   ++w.step;
   return report;

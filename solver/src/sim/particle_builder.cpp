@@ -36,6 +36,45 @@ Real latticeSum(const AnyKernel& kernel, Real dx, Real dy) {
       kernel);
 }
 
+// A fluid cell mostly inside an elastic body is left to the body.
+constexpr Real kMinCellShare = 0.25;
+
+struct CellShare {
+  Real fraction = 1;
+  Vec2 centroid;
+};
+
+// The share of the fluid cell centred at x (dx by dy) outside every elastic body, and that
+// part's centroid, sampled on 8 x 8 points (exact for bodies whose edges sit on eighths of
+// the cell, as the paper's leaflet does on a 1 mm or 0.5 mm lattice).
+CellShare fluidShareOfCell(const Scene& scene, const Vec2& x, Real dx, Real dy) {
+  CellShare out;
+  out.centroid = x;
+  bool near = false;
+  for (const Body& b : scene.bodies) {
+    if (b.kind != Body::Kind::elastic) continue;
+    Vec2 lo, hi;
+    b.shape.bounds(lo, hi);
+    near = near || (x.x() + dx / 2 > lo.x() && x.x() - dx / 2 < hi.x() && x.y() + dy / 2 > lo.y() &&
+                    x.y() - dy / 2 < hi.y());
+  }
+  if (!near) return out;
+  constexpr int kSamples = 8;
+  int free = 0;
+  Vec2 sum = Vec2::Zero();
+  for (int a = 0; a < kSamples; ++a)
+    for (int c = 0; c < kSamples; ++c) {
+      const Vec2 q = x + Vec2(((a + 0.5) / kSamples - 0.5) * dx, ((c + 0.5) / kSamples - 0.5) * dy);
+      const bool covered = std::any_of(scene.bodies.begin(), scene.bodies.end(), [&](auto& b) {
+        return b.kind == Body::Kind::elastic && b.shape.contains(q);
+      });
+      if (!covered) ++free, sum += q;
+    }
+  out.fraction = static_cast<Real>(free) / (kSamples * kSamples);
+  if (free > 0) out.centroid = sum / free;
+  return out;
+}
+
 }  // namespace
 
 Discretisation discretise(const Scene& scene) {
@@ -115,11 +154,14 @@ BuiltScene buildParticles(const Scene& scene) {
           wallParticle(x, s.outwardNormal(x), depth, Vec2::Zero(), in_body);
         continue;
       }
-      const bool in_elastic = std::any_of(scene.bodies.begin(), scene.bodies.end(), [&](auto& b) {
-        return b.kind == Body::Kind::elastic && b.shape.contains(x);
-      });
-      if (scene.fluid && !in_elastic)
-        ps.add(Kind::fluid, x, Vec2::Zero(), D.mass, D.rho0, out.next_id++);
+      if (!scene.fluid) continue;
+      // Fluid: the part of the particle's cell outside every elastic body (whose own lattice
+      // fills it), at that part's centroid with that share of the mass, so that a leaflet
+      // thinner than the fluid spacing leaves neither a void nor an overlap.
+      const CellShare share = fluidShareOfCell(scene, x, D.dx, D.dy);
+      if (share.fraction >= kMinCellShare)
+        ps.add(Kind::fluid, share.centroid, Vec2::Zero(), share.fraction * D.mass, D.rho0,
+               out.next_id++);
     }
   }
 
@@ -129,7 +171,7 @@ BuiltScene buildParticles(const Scene& scene) {
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const Body& body = scene.bodies[b];
     if (body.kind != Body::Kind::elastic || !body.material) continue;
-    const Real dxb = body.dx.value_or(scene.resolution.dx);
+    const Real dxb = bodySpacing(scene, body);
     const Real rho_s = body.material->density;
     Vec2 lo, hi;
     body.shape.bounds(lo, hi);

@@ -8,6 +8,7 @@
 #include "mitralsph/io/checkpoint_file.hpp"
 #include "mitralsph/scene/scene_json.hpp"
 #include "mitralsph/schemes/solid_scheme.hpp"
+#include "mitralsph/schemes/solid_substepper.hpp"
 #include "mitralsph/sim/frame_output.hpp"
 #include "mitralsph/sim/stability_checks.hpp"
 #include "mitralsph/sim/time_step.hpp"
@@ -28,11 +29,13 @@ void checkRunnable(const Scene& scene) {
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     if (scene.bodies[b].kind != Body::Kind::elastic) continue;
     any_elastic = true;
-    if (scene.fluid)
-      problems.push_back({"/bodies/" + std::to_string(b) + "/kind", "not_supported",
-                          "elastic bodies in a fluid are not supported by this solver version "
-                          "yet (the fluid-structure coupling is in development); solid-only "
-                          "scenes (\"fluid\": null) run, or use \"kind\": \"wall\""});
+    const Body& body = scene.bodies[b];
+    if (scene.fluid && body.material && body.material->poisson_ratio < 0.5)
+      problems.push_back({"/bodies/" + std::to_string(b) + "/material/poisson_ratio",
+                          "not_supported",
+                          "an elastic body in a fluid must be incompressible (poisson_ratio "
+                          "0.5, the paper's leaflet: its pressure comes from the fluid's "
+                          "projection); a compressible solid in a fluid is not supported yet"});
   }
   for (std::size_t b = 0; b < scene.bodies.size() && !scene.fluid; ++b) {
     const Body& body = scene.bodies[b];
@@ -115,6 +118,12 @@ long Simulation::step() const {
 long Simulation::particleCount() const {
   return state_->world.ps.n_real;
 }
+long Simulation::leafletCrossings() const {
+  return state_->world.leaflet_crossings;
+}
+long Simulation::solidSubsteps() const {
+  return state_->world.solid_substeps;
+}
 
 RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObserver& observer) {
   if (options_.threads > 0) omp_set_num_threads(options_.threads);
@@ -194,6 +203,12 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
       const Real dts = S.solid->solidTimeStep(w);
       if (dts < tl.dt) tl.dt = dts, tl.binding = "solid_wave_speed";
     }
+    // Elastic bodies in the fluid are sub-stepped inside the fluid step, unless the scene
+    // turns that off: then every step is a solid step with its own projection.
+    if (const SolidSubstepper* sub = S.scheme.solid();
+        sub && scene.method.solid_substeps == Method::SolidSubsteps::off &&
+        sub->timeStep() < tl.dt)
+      tl.dt = sub->timeStep(), tl.binding = "solid_wave_speed";
     if (S.wcsph) {
       const Real dta = S.wcsph->acousticTimeStep(w);
       if (dta < tl.dt) tl.dt = dta, tl.binding = "acoustic";
@@ -223,6 +238,9 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
     } else {
       diag = checkStability(w, tl.dt, lim);
       if (!diag && S.solid) diag = S.solid->checkSolid(w);
+      if (!diag && S.scheme.solid()) diag = S.scheme.solid()->check(w);
+      w.leaflet_crossings += rep.crossings;
+      w.solid_substeps += rep.solid_substeps;
     }
     if (diag) {
       if (S.writer) S.writer->writeDiagnosis(*diag);

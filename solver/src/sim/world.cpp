@@ -1,6 +1,7 @@
 #include "mitralsph/sim/world.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace mitralsph {
 
@@ -23,10 +24,18 @@ void World::initSolidState() {
   solid.S.assign(n, Stress4{});
   solid.x0.assign(ps.x.begin(), ps.x.begin() + n);
   solid.clamped.assign(n, 0);
+  solid.column.assign(n, -1);
+  solid.v_end.assign(ps.v.begin(), ps.v.begin() + n);
   for (Index i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::elastic) continue;
     const Body& b = scene.bodies[ps.body[i]];
     solid.clamped[i] = b.clamp && b.clamp->contains(ps.x[i]);
+    // Columns run across the body's long axis, one per lattice position along it.
+    Vec2 lo, hi;
+    b.shape.bounds(lo, hi);
+    const Real dxb = bodySpacing(scene, b);
+    const int axis = hi.y() - lo.y() > hi.x() - lo.x() ? 1 : 0;
+    solid.column[i] = static_cast<int>(std::floor((ps.x[i][axis] - lo[axis]) / dxb));
   }
 }
 

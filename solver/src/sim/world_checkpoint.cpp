@@ -32,6 +32,8 @@ CheckpointData snapshotWorld(const World& w) {
   cp.meta["t"] = w.t;
   cp.meta["step"] = w.step;
   cp.meta["next_id"] = w.next_id;
+  cp.meta["leaflet_crossings"] = w.leaflet_crossings;
+  cp.meta["solid_substeps"] = w.solid_substeps;
   cp.meta["particles"] = n;
   putVec(cp, "x", ps.x, n);
   putVec(cp, "v", ps.v, n);
@@ -56,6 +58,8 @@ CheckpointData snapshotWorld(const World& w) {
     }
     putVec(cp, "solid_x0", w.solid.x0, n);
     cp.ints["solid_clamped"].assign(w.solid.clamped.begin(), w.solid.clamped.begin() + n);
+    cp.ints["solid_column"].assign(w.solid.column.begin(), w.solid.column.begin() + n);
+    putVec(cp, "solid_v_end", w.solid.v_end, n);
   }
   return cp;
 }
@@ -98,10 +102,15 @@ void restoreWorld(World& w, const CheckpointData& cp) {
     getVec(cp, "solid_x0", w.solid.x0, n);
     const auto& c = cp.ints.at("solid_clamped");
     w.solid.clamped.assign(c.begin(), c.end());
+    const auto& col = cp.ints.at("solid_column");
+    w.solid.column.assign(col.begin(), col.end());
+    getVec(cp, "solid_v_end", w.solid.v_end, n);
   }
   w.t = cp.meta.at("t").get<Real>();
   w.step = cp.meta.at("step").get<long>();
   w.next_id = cp.meta.at("next_id").get<ParticleId>();
+  w.leaflet_crossings = cp.meta.value("leaflet_crossings", 0L);
+  w.solid_substeps = cp.meta.value("solid_substeps", 0L);
 }
 
 }  // namespace mitralsph

@@ -32,6 +32,9 @@ struct PressureInput {
   const std::vector<Real>* drho = nullptr;       // Eq. 19 rate, per particle
   const std::vector<Real>* dirichlet = nullptr;  // per real particle; NaN where not fixed
   const std::vector<Vec2>* accel = nullptr;      // per real particle: boundary acceleration
+  // Rest density per real particle where it differs from rho0 (an elastic body's material);
+  // null: rho0 everywhere. Rows of elastic particles take no density-bias correction.
+  const std::vector<Real>* rest_density = nullptr;
 };
 
 struct PressureStats {

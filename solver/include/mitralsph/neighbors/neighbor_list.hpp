@@ -14,10 +14,6 @@ struct NeighborList {
   std::vector<Index> j;
   std::vector<Vec2> rij;
   std::vector<Real> r, W, F;
-  // Pairs whose segment crosses a thin body's mid-surface (boundaries/leaflet_guard.hpp):
-  // their F is zero, so no gradient, Laplacian or viscous term couples the two sides; W is
-  // kept (the volume across still counts in the summation density). Empty when none.
-  std::vector<char> blocked;
 
   Index begin(Index i) const { return offset[i]; }
   Index end(Index i) const { return offset[i + 1]; }

@@ -1,7 +1,8 @@
 #pragma once
 // SPH operators of the fluid. Each writes one output array and loops over particle i only
 // (no atomics, deterministic); pair quantities come from the step's neighbour list.
-// Only fluid particles get values; other kinds get zero (or rho0 for the density).
+// Only fluid particles get values (and elastic ones where a comment says so: the solid of a
+// fluid-structure scene); other kinds get zero (or rho0 for the density).
 #include <vector>
 
 #include "mitralsph/neighbors/neighbor_list.hpp"
@@ -43,6 +44,14 @@ void computeXsphVelocity(const ParticleSet& ps, const NeighborList& nl, Real eps
 
 inline bool isFluidPhase(Kind k) {
   return k == Kind::fluid || k == Kind::inlet_buffer || k == Kind::outlet_buffer;
+}
+
+// Particles whose pressure is an unknown of the projection and that the pressure gradient
+// moves: the fluid and the incompressible solid of elastic bodies in a fluid (the paper's
+// leaflet joins the fluid's projection). Continuity and the pressure gradient treat them
+// alike; elastic particles get the viscous traction of their fluid neighbours only.
+inline bool isContinuum(Kind k) {
+  return k == Kind::fluid || k == Kind::elastic;
 }
 
 }  // namespace mitralsph

@@ -14,10 +14,22 @@ struct SolidState {
   std::vector<Stress4> S;     // deviatoric stress (Pa)
   std::vector<Vec2> x0;       // reference position (m)
   std::vector<char> clamped;  // inside the body's clamp at t = 0: u = 0, never moves
+  // Lattice column along the body's long axis (-1 for non-elastic particles): the mean
+  // position of a column's particles is a point of the body's mid-surface (leaflet guard).
+  std::vector<int> column;
+  // Multi-rate stepping (elastic bodies in a fluid): ParticleSet::v of an elastic particle is
+  // its velocity averaged over the last fluid step's solid sub-steps (its displacement over
+  // the step / dt: what the fluid sees of the solid), v_end the velocity at the end of the
+  // last sub-step, where the next sub-steps start. The two are equal without sub-stepping.
+  std::vector<Vec2> v_end;
 
   bool empty() const { return S.empty(); }
   // Reorders like ParticleSet::permute (entry k takes the old entry order[k]); no-op if empty.
   void permute(const std::vector<Index>& order);
+  // Like ParticleSet::removeReal; no-op if empty.
+  void removeReal(const std::vector<char>& remove);
+  // Grows to n entries with the state of a non-elastic particle (after ParticleSet::add).
+  void resize(Index n);
 };
 
 }  // namespace mitralsph

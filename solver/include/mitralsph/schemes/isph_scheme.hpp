@@ -1,6 +1,7 @@
 #pragma once
 // The paper's two-step incompressible SPH projection (Amanifard et al. 2011, Section IV),
 // after Cummins & Rudman 1999 and Hosseini et al. 2007.
+#include <memory>
 #include <vector>
 
 #include "mitralsph/linalg/pressure_solver.hpp"
@@ -8,23 +9,37 @@
 
 namespace mitralsph {
 
+class SolidSubstepper;
+
 struct StepReport {
   PressureStats pressure;
   std::vector<Vec2> body_forces;  // per scene body, when asked for
+  // Elastic bodies in a fluid: solid sub-steps taken and fluid particles that crossed a
+  // body's mid-surface (boundaries/leaflet_guard.hpp).
+  int solid_substeps = 0;
+  long crossings = 0;
 };
 
 class IsphScheme {
  public:
+  // With elastic bodies in the fluid, their solid joins the projection and is sub-stepped
+  // (schemes/solid_substepper.hpp).
   explicit IsphScheme(const World& w);
+  ~IsphScheme();
   // Advances the world from t to t + dt. With want_forces, also returns the fluid's force
   // on each body (N/m).
   StepReport step(World& w, Real dt, bool want_forces);
   const PressureSolver& pressureSolver() const { return pressure_; }
+  // The elastic bodies' sub-stepper; null without elastic bodies in the fluid.
+  const SolidSubstepper* solid() const { return solid_.get(); }
   std::size_t scratchBytes() const;
 
  private:
   Real mu_, rho0_;
   PressureSolver pressure_;
+  std::unique_ptr<SolidSubstepper> solid_;
+  std::vector<Real> body_density_, rest_;
+  std::vector<signed char> side_before_, side_after_;
   // Per-step scratch, kept to avoid allocation.
   std::vector<Vec2> visc_, u_star_, u_old_, dp_, u_xsph_, accel_, shift_;
   std::vector<Real> drho_, dirichlet_;

@@ -24,6 +24,11 @@ struct Discretisation {
   Real lattice_sum = 1;  // S0 = sum of W over a full lattice times dx dy
 };
 
+// An elastic body's particle spacing: its own dx, else the scene's.
+inline Real bodySpacing(const Scene& scene, const Body& body) {
+  return body.dx.value_or(scene.resolution.dx);
+}
+
 struct BuiltScene {
   ParticleSet particles;
   Discretisation disc;

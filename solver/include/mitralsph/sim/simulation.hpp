@@ -94,6 +94,10 @@ class Simulation {
   Real time() const;
   long step() const;
   long particleCount() const;
+  // Elastic bodies in a fluid, since t = 0: fluid particles that crossed a body's mid-surface
+  // (boundaries/leaflet_guard.hpp; zero is the requirement) and solid sub-steps taken.
+  long leafletCrossings() const;
+  long solidSubsteps() const;
 
  private:
   Simulation() = default;

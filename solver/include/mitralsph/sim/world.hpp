@@ -36,6 +36,9 @@ struct World {
   ParticleId next_id = 0;
   Real t = 0;
   long step = 0;
+  // Elastic bodies in a fluid: fluid particles that crossed a body's mid-surface, and solid
+  // sub-steps taken, since t = 0.
+  long leaflet_crossings = 0, solid_substeps = 0;
 
   // Derived, rebuilt each step.
   CellList cells;

@@ -25,7 +25,9 @@ T_THEORY = 0.2541
 
 
 def run(exe, res, threads):
-    env = dict(os.environ, MITRALSPH_PLATE_H_OVER_DX=str(res), MITRALSPH_TEST_THREADS=str(threads))
+    # Coarse plates swing slower: 2.5 periods keep three tip zero crossings at H/dx = 5.
+    env = dict(os.environ, MITRALSPH_PLATE_H_OVER_DX=str(res), MITRALSPH_TEST_THREADS=str(threads),
+               MITRALSPH_PLATE_PERIODS="2.5" if res < 10 else "1.8")
     p = subprocess.run([exe, "--gtest_filter=OscillatingPlate.OscillatesRegularlyAndKeepsItsAmplitude"],
                        env=env, capture_output=True, text=True)
     m = re.search(r"PLATE_RESULT (\{.*\})", p.stdout)

@@ -14,7 +14,8 @@ namespace mitralsph::server::jobs {
 namespace {
 
 TEST(SceneSizeGuard, RefusesATinyDxAtOnce) {
-  const Scene scene = loadScene({{"resolution", {{"dx", 1e-7}}}});
+  const Scene scene =
+      loadScene({{"bodies", nlohmann::json::array()}, {"resolution", {{"dx", 1e-7}}}});
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_GT(latticeParticleBound(scene), 1e11);
   try {

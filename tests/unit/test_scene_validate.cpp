@@ -112,7 +112,7 @@ const RuleCase kRuleCases[] = {
   {"cfl_zero", R"({"time": {"cfl": 0}})", "/time/cfl", "exclusiveMinimum"},
   {"cfl_above_one", R"({"time": {"cfl": 1.5}})", "/time/cfl", "maximum"},
   {"time_unknown", R"({"time": {"start": 0}})", "/time/start", "additionalProperties"},
-  {"scheme_enum", R"({"method": {"scheme": "wcsph"}})", "/method/scheme", "enum"},
+  {"scheme_enum", R"({"method": {"scheme": "dfsph"}})", "/method/scheme", "enum"},
   {"scheme_integer", R"({"method": {"scheme": 4}})", "/method/scheme", "type"},
   {"kernel_enum", R"({"method": {"kernel": "gaussian"}})", "/method/kernel", "enum"},
   {"xsph_one", R"({"method": {"xsph_epsilon": 1}})", "/method/xsph_epsilon", "exclusiveMaximum"},

@@ -15,17 +15,18 @@
 #include "api/authentication.hpp"
 #include "api/problem_mapping.hpp"
 #include "api/routes.hpp"
+#include "app/executor_setup.hpp"
 #include "app/security_setup.hpp"
 #include "auth/authenticator.hpp"
-#include "app/executor_setup.hpp"
 #include "http/http_server.hpp"
 #include "jobs/event_hub.hpp"
 #include "jobs/job_service.hpp"
 #include "jobs/local_executor.hpp"
+#include "jobs/quotas.hpp"
 #include "jobs/study_service.hpp"
 #include "storage/job_store.hpp"
-#include "storage/tenant_store.hpp"
 #include "storage/study_store.hpp"
+#include "storage/tenant_store.hpp"
 
 namespace mitralsph::server::app {
 

@@ -85,10 +85,14 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
         const Index j = nl.j[k];
         if (!(isFluidPhase(ps.kind[j]) || ps.kind[j] == Kind::elastic) || ps.owner[j] == i)
           continue;
-        val[0] += nl.W[k];
+        // Weighted by mass relative to the wall particle's (the fluid's): 1 on the fluid's
+        // lattice, so the average stays a volume average where an elastic body's finer
+        // lattice (or a cut-cell fluid particle) is among the neighbours.
+        const Real w = nl.W[k] * (ps.m[j] / ps.m[i]);
+        val[0] += w;
         col[len] = ps.owner[j];
-        val[len++] = -nl.W[k];
-        rhs += ps.rho[j] * ga.dot(nl.rij[k]) * nl.W[k];
+        val[len++] = -w;
+        rhs += ps.rho[j] * ga.dot(nl.rij[k]) * w;
       }
       if (len == 1) val[0] = 1, rhs = 0;  // no fluid in reach: pressure unused
     }

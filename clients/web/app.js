@@ -23,6 +23,8 @@ const tokenInput = byId('api-token');
 tokenInput.value = token();
 tokenInput.addEventListener('change', () => {
   setToken(tokenInput.value.trim());
+  // Without a token a server with --auth required refused the defaults too.
+  if (!form.defaults) form.load();
   jobs.refresh();
 });
 

@@ -275,3 +275,48 @@ def test_event_stream_parser_in_the_browser(server, browser):
         {"id": None, "event": "message", "data": "no id"},
         {"id": "9", "event": "status", "data": "{\"status\": \"succeeded\"}"},
     ], events
+
+
+def test_with_auth_required_the_token_field_carries_the_token(tmp_path, browser):
+    """Against a server with --auth required: without a token the page shows the 401 problem;
+    with one pasted into the Token field it lists, submits and follows the event stream (read
+    with fetch so that it carries the token too) to the end."""
+    import subprocess
+    from e2e_support import SERVER_BIN, Server
+    data = tmp_path / "data"
+    out = subprocess.run([str(SERVER_BIN), "token", "create", "--data", str(data), "--name",
+                          "web", "--role", "submit"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    token = out.stdout.strip().splitlines()[0]
+    server = Server(data, "--auth", "required", "--workers", "1", "--threads-per-job", "1",
+                    "--progress-interval-s", "0.2").start()
+    try:
+        browser.get(f"http://127.0.0.1:{server.port}/")
+        browser.execute("sessionStorage.clear()")
+        browser.get(f"http://127.0.0.1:{server.port}/")
+        wait_until(lambda: "401" in browser.text("#job-list-error"), 30, "the 401 problem")
+        print("without a token:", browser.text("#job-list-error").replace("\n", " | "))
+        browser.fill("#api-token", token + "\n")
+        browser.execute("document.getElementById('api-token').dispatchEvent(new Event('change'))")
+        wait_until(lambda: browser.text("#job-list-error") == "", 30, "the list with the token")
+        wait_until(lambda: browser.execute(
+            "return document.getElementById('f-resolution-dx').value") != "", 30, "the form")
+        browser.execute("location.reload()")
+        wait_until(lambda: browser.execute(
+            "return document.getElementById('f-resolution-dx').value") != "", 30,
+            "the form after a reload (the token stays for the tab)")
+        if browser.execute("return document.getElementById('f-leaflet').checked"):
+            browser.click(browser.find("#f-leaflet"))
+        browser.fill("#f-resolution-dx", DX)
+        browser.fill("#f-time-end", END)
+        browser.fill("#f-time-output_interval", FRAME_INTERVAL)
+        browser.click(browser.find("#submit-job"))
+        wait_until(lambda: browser.execute(
+            "return document.querySelector('#form-message .submitted code')?.textContent"), 30,
+            "the submit to be accepted with the token")
+        state = wait_until(lambda: (lambda s: s if s["status"] == "succeeded" else None)(
+            browser.execute(PAGE_STATE)), 180, "succeeded through the token-carrying stream")
+        assert state["live"] > 0 and state["frame"] is not None, state
+        print(f"with the token: succeeded, {state['live']} frames announced by the stream")
+    finally:
+        server.stop()

@@ -180,7 +180,8 @@ def test_submit_watch_and_view_a_job(server, browser):
     print(f"first frame {first['frame']} drawn after {time.monotonic() - t0:.1f} s while "
           f"{first['status']}: {pixels['particles']} particles, {pixels['painted']} of {area} "
           f"pixels painted, fluid {pixels['counts']['fluid']}, wall {pixels['counts']['wall']}")
-    frame = get_json(server.port, f"/v1/jobs/{job_id}/snapshots/{first['frame']}?fields=kind")
+    # The pixels and the frame number are read in one script: "follow" may have moved on since.
+    frame = get_json(server.port, f"/v1/jobs/{job_id}/snapshots/{pixels['frame']}?fields=kind")
     assert pixels["particles"] == frame["count"] > 0
     # Fluid fills the channel between its walls: most of the canvas, in the fluid's colour.
     assert pixels["painted"] > 0.3 * area, pixels
@@ -207,8 +208,11 @@ def test_submit_watch_and_view_a_job(server, browser):
         "return document.querySelector(`#job-list [data-job-id='${arguments[0]}']`)"
         "?.dataset.status", job_id) == "succeeded", 10, "the job list to show succeeded")
     # Every frame came through the event stream; "follow" shows the newest.
-    state = wait_until(lambda: (lambda s: s if s["frame"] == str(n - 1) else None)(
-        browser.execute(PAGE_STATE)), 20, f"frame {n - 1} to be drawn")
+    # (A job that ended before the page opened it is drawn from the frame list first and its
+    # events replayed after, so wait for both.)
+    state = wait_until(lambda: (lambda s: s if s["frame"] == str(n - 1) and s["live"] >= n
+                                else None)(browser.execute(PAGE_STATE)), 20,
+                       f"frame {n - 1} drawn and {n} frames announced by the stream")
     assert state["live"] == n, state
     assert browser.execute("return document.getElementById('time-slider').max") == str(n - 1)
 

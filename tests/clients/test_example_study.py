@@ -1,6 +1,6 @@
 """The example study script, run as a user would (the venv's python) against a real server.
-Its default base is the leaflet in the fluid, which the server refuses until the
-fluid-structure coupling lands; here it runs on the solid-only plate, which exercises the
+Its default base is the leaflet in the fluid, whose runs still stop with a density-drift
+diagnosis after ~0.03 s (issue 3); here it runs on the solid-only plate, which exercises the
 same API calls, the study table and the plot."""
 import json
 import subprocess

@@ -17,8 +17,8 @@ SWEPT_FORCE = "/body_force/amplitude/0"
 
 
 def plate(shear_modulus, end=0.15, dx=0.005, gravity=2.0):
-    """A solid-only cantilever bending under a body force (no fluid: elastic bodies in a
-    fluid are refused until the coupling lands)."""
+    """A solid-only cantilever bending under a body force (no fluid: runs of elastic bodies in
+    a fluid still stop with a density-drift diagnosis after ~0.03 s, issue 3)."""
     clamp = 4 * dx
     sym = {"type": "symmetry"}
     return {

@@ -66,7 +66,9 @@ TEST(SceneDefaults, EmptyPatchGivesThePapersCase) {
   EXPECT_DOUBLE_EQ(leaflet.material->artificial_stress, 0.3);
   ASSERT_TRUE(leaflet.clamp.has_value());
   EXPECT_DOUBLE_EQ(leaflet.clamp->min.y(), -0.002);
-  EXPECT_FALSE(leaflet.dx.has_value());
+  // Its own spacing: 4 solid particles across the 0.5 mm leaflet (issue 3).
+  ASSERT_TRUE(leaflet.dx.has_value());
+  EXPECT_DOUBLE_EQ(*leaflet.dx, 1.25e-4);
 
   EXPECT_DOUBLE_EQ(s.resolution.dx, 5e-4);
   EXPECT_DOUBLE_EQ(s.time.end, 1.0);

@@ -1,5 +1,7 @@
 #include "mitralsph/schemes/solid_substepper.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -111,6 +113,15 @@ const std::vector<Vec2>& SolidSubstepper::elasticAcceleration(World& w) {
 }
 
 void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector<Vec2>& held) {
+  // One thread for the sub-steps: a few hundred solid particles per sub-step are too little
+  // work to share out, and thousands of parallel regions per fluid step cost more than they
+  // save: on this 2-core machine under load, the leaflet test's scene at 2 threads had not
+  // finished its first fluid step after 90 s, against 1.1 s a step on one thread.
+  struct OneThread {
+    int saved = omp_get_max_threads();
+    OneThread() { omp_set_num_threads(1); }
+    ~OneThread() { omp_set_num_threads(saved); }
+  } one_thread;
   ParticleSet& ps = w.ps;
   SolidState& sol = w.solid;
   const Real dts = dt / substeps;

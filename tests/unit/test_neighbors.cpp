@@ -23,7 +23,7 @@ std::vector<Vec2> randomPoints(int n, unsigned seed) {
   std::vector<Vec2> x;
   for (int i = 0; i < n; ++i) x.emplace_back(ux(rng), uy(rng));
   x[10] = x[11];
-  x[1200] = x[1900];
+  if (n > 1900) x[1200] = x[1900];  // (found by AddressSanitizer: n = 500 wrote past the end)
   x[20] = Vec2(0, 0);
   x[21] = Vec2(3e-3, 2e-3);
   x[22] = Vec2(3e-3, 0.5e-3);

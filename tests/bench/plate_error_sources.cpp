@@ -8,9 +8,11 @@
 // gradient / the divergence), rhotr=1 (continuity from the corrected trace), tl=1
 // (total-Lagrangian, St Venant-Kirchhoff, corrected reference gradient), hg= (Ganzenmueller
 // hourglass control), q2=1 (second-order, quadratic weighted-least-squares gradient, with its
-// conjugate force), g= damp= tend= vf=0 (static cantilever under a body force).
+// conjugate force), g= damp= tend= vf=0 (static cantilever under a body force), cmode=1
+// (with tl=1 q2=1: the clamp as a Dirichlet face, clamped particles carrying the odd mirror of
+// the free displacement and no strain energy; cmode=2: no strain energy, u = 0, unstable).
 //   g++ -O3 -I/usr/include/eigen3 tests/bench/plate_error_sources.cpp -o plate
-//   ./plate res=10 tl=1 q2=1 alpha=0 eps=0
+//   ./plate res=10 tl=1 q2=1 alpha=0 eps=0 cmode=1
 // Results: README.md, "Elastic solid: what limits the plate period".
 // Standalone replica of the solid scheme for measuring the plate period's error sources.
 #include <Eigen/Dense>
@@ -37,6 +39,7 @@ struct Opt {
   double hg = 0;
   int q2 = 0;
   double g = 0, damp = 0, tend = 0;
+  int cmode = 0;
 };
 const double kL = 0.2, kH = 0.02, kE = 2e6, kNu = 0.3975, kRho = 1000, kKL = 1.875;
 double modeShape(double x) {
@@ -125,6 +128,8 @@ int main(int argc, char** argv) {
       o.damp = v;
     else if (s == "tend")
       o.tend = v;
+    else if (s == "cmode")
+      o.cmode = v;
   }
   const double dx = kH / o.res, clamp = o.clampcols * dx, h = o.hfac * dx;
   Kern K(h, o.kernel);
@@ -360,16 +365,36 @@ int main(int argc, char** argv) {
       // P = F S2; a = 1/rho0 sum V0 (P_i B0_i + P_j B0_j) grad0 W
       std::vector<Mat2> P(n);
       if (o.q2) {
+        // cmode=1: clamped particles carry the odd mirror of the free displacement across the
+        // clamp face (u = 0 on the face, not at the last clamped column) and no strain energy;
+        // cmode=2: u = 0 on them (as cmode=0) but no strain energy.
+        std::vector<Vec2> u(n);
+        for (int i = 0; i < n; i++) u[i] = x[i] - x0[i];
+        auto mirror = [&](int k) {
+          int ii = k % mx, jj = k / mx;
+          return jj * mx + (2 * o.clampcols - 1 - ii);
+        };
+        if (o.cmode == 1)
+          for (int i = 0; i < n; i++)
+            if (cl[i]) u[i] = -(x[mirror(i)] - x0[mirror(i)]);
         for (int i = 0; i < n; i++) {
           Mat2 Fm = Mat2::Identity();
           for (size_t k = 0; k < nb[i].size(); k++) {
             int j = nb[i][k];
-            Fm += ((x[j] - x0[j]) - (x[i] - x0[i])) * G0[i][k].transpose();
+            Fm += (u[j] - u[i]) * G0[i][k].transpose();
           }
           F[i] = Fm;
           Mat2 E = 0.5 * (Fm.transpose() * Fm - Mat2::Identity());
           P[i] = Fm * (lambda * E.trace() * Mat2::Identity() + 2 * G * E);
+          if (o.cmode && cl[i]) P[i].setZero();
         }
+        std::vector<Vec2> extra(n, Vec2::Zero());
+        if (o.cmode == 1)
+          for (int k = 0; k < n; k++)
+            for (size_t l = 0; l < nb[k].size(); l++) {
+              int gg = nb[k][l];
+              if (cl[gg] && !cl[k]) extra[mirror(gg)] += m[k] / kRho * P[k] * G0[k][l];
+            }
         for (int i = 0; i < n; i++) {
           Vec2 a = Vec2::Zero();
           double Vi = m[i] / kRho;
@@ -384,7 +409,7 @@ int main(int argc, char** argv) {
               }
             a += (Vi * P[i] * G0[i][k] - Vj * P[j] * Gji) / m[i];
           }
-          acc[i] = a;
+          acc[i] = a + extra[i] / m[i];
         }
       } else
         for (int i = 0; i < n; i++) {

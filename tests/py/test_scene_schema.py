@@ -59,6 +59,9 @@ BAD_SCENES = [
      {"probes": [{"name": "p", "type": "line", "at": [0.0, 0.01]}]}, "/probes/0/type"),
     ("section_without_end",
      {"probes": [{"name": "s", "type": "section", "from": [0.0, 0.0]}]}, "/probes/0/to"),
+    ("formulation_unknown",
+     {"bodies": [{"name": "l", "kind": "elastic", "shape": LEAFLET,
+                  "material": {"formulation": "eulerian"}}]}, "/bodies/0/material/formulation"),
     ("material_unknown_member",
      {"bodies": [{"name": "l", "kind": "elastic", "shape": LEAFLET,
                   "material": {"youngs_modulus": 3.6e6}}]}, "/bodies/0/material/youngs_modulus"),
@@ -72,6 +75,9 @@ GOOD_SCENES = [
     ("solid_only", {"fluid": None, "domain": {"left": {"type": "wall"}, "right": {"type": "symmetry"}}}),
     ("fine_leaflet", {"bodies": [{"name": "leaflet", "kind": "elastic", "shape": LEAFLET, "dx": 1.25e-4,
                                   "material": {"shear_modulus": 1e6}}]}),
+    ("total_lagrangian_plate", {"fluid": None, "domain": {"left": {"type": "wall"}, "right": {"type": "symmetry"}},
+                                "bodies": [{"name": "l", "kind": "elastic", "shape": LEAFLET,
+                                            "material": {"poisson_ratio": 0.45, "formulation": "total_lagrangian"}}]}),
     ("gravity_ramp", {"body_force": {"amplitude": [0, -9.81], "waveform": "ramp", "period": 0.1}}),
 ]
 

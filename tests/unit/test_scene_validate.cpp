@@ -155,6 +155,7 @@ const RuleCase kRuleCases[] = {
   {"shear_modulus_zero", leaflet(R"("material": {"shear_modulus": 0})"), "/bodies/0/material/shear_modulus", "exclusiveMinimum"},
   {"solid_density_negative", leaflet(R"("material": {"density": -1056})"), "/bodies/0/material/density", "exclusiveMinimum"},
   {"artificial_stress_negative", leaflet(R"("material": {"artificial_stress": -0.1})"), "/bodies/0/material/artificial_stress", "minimum"},
+  {"formulation_unknown", leaflet(R"("material": {"formulation": "eulerian"})"), "/bodies/0/material/formulation", "enum"},
   {"material_unknown", leaflet(R"("material": {"youngs_modulus": 3.6e6})"), "/bodies/0/material/youngs_modulus", "additionalProperties"},
   {"material_member_null", leaflet(R"("material": {"density": null})"), "/bodies/0/material/density", "type"},
   {"body_dx_zero", leaflet(R"("dx": 0)"), "/bodies/0/dx", "exclusiveMinimum"},

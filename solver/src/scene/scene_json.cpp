@@ -49,6 +49,9 @@ Material materialFromJson(const json& j) {
   m.shear_modulus = j.value("shear_modulus", m.shear_modulus);
   m.poisson_ratio = j.value("poisson_ratio", m.poisson_ratio);
   m.artificial_stress = j.value("artificial_stress", m.artificial_stress);
+  m.formulation = j.value("formulation", "updated_lagrangian") == "total_lagrangian"
+                      ? Material::Formulation::total_lagrangian
+                      : Material::Formulation::updated_lagrangian;
   return m;
 }
 
@@ -136,8 +139,7 @@ Scene sceneFromJson(const nlohmann::json& filled) {
   scene.time = {t.at("end").get<Real>(), t.at("output_interval").get<Real>(),
                 t.at("cfl").get<Real>()};
   const json& m = filled.at("method");
-  scene.method.scheme =
-      m.at("scheme") == "wcsph" ? Method::Scheme::wcsph : Method::Scheme::isph;
+  scene.method.scheme = m.at("scheme") == "wcsph" ? Method::Scheme::wcsph : Method::Scheme::isph;
   scene.method.sound_speed = m.value("sound_speed", 0.0);
   scene.method.density_diffusion = m.value("density_diffusion", 0.1);
   scene.method.kernel =

@@ -205,14 +205,17 @@ void checkPlacement(JsonChecker& check, const std::string& pointer, const BodyFi
 }
 
 void checkMaterial(JsonChecker& check, const json& m, const std::string& pointer) {
-  if (!check.object(m, pointer,
-                    {"density", "shear_modulus", "poisson_ratio", "artificial_stress"})) {
+  if (!check.object(
+          m, pointer,
+          {"density", "shear_modulus", "poisson_ratio", "artificial_stress", "formulation"})) {
     return;
   }
   check.number(m, pointer, "density", Presence::optional, kPositive);
   check.number(m, pointer, "shear_modulus", Presence::optional, kPositive);
   check.number(m, pointer, "poisson_ratio", Presence::optional, Range().above(-1.0).atMost(0.5));
   check.number(m, pointer, "artificial_stress", Presence::optional, Range().atLeast(0.0));
+  check.enumeration(m, pointer, "formulation", {"updated_lagrangian", "total_lagrangian"},
+                    Presence::optional);
 }
 
 void checkName(JsonChecker& check, const json& body, const std::string& pointer,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "mitralsph/materials/saint_venant_kirchhoff.hpp"
 #include "mitralsph/scene/scene_json.hpp"
 #include "mitralsph/sim/stability_checks.hpp"
 
@@ -13,6 +14,7 @@ SolidScheme::SolidScheme(const World& w) {
   const Scene& scene = w.scene;
   moduli_.resize(scene.bodies.size());
   epsilon_.assign(scene.bodies.size(), 0);
+  total_lagrangian_.assign(scene.bodies.size(), 0);
   std::vector<SceneProblem> problems;
   Real eps_max = 0;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
@@ -27,7 +29,9 @@ SolidScheme::SolidScheme(const World& w) {
       continue;
     }
     moduli_[b] = elasticModuli(*body.material);
-    epsilon_[b] = body.material->artificial_stress;
+    total_lagrangian_[b] = body.material->formulation == Material::Formulation::total_lagrangian;
+    (total_lagrangian_[b] ? any_total_ : any_updated_) = true;
+    epsilon_[b] = total_lagrangian_[b] ? 0 : body.material->artificial_stress;
     eps_max = std::max(eps_max, epsilon_[b]);
     c_max_ = std::max(c_max_, moduli_[b].waveSpeed());
   }
@@ -50,22 +54,26 @@ StepReport SolidScheme::step(World& w, Real dt, bool want_forces) {
   SolidState& sol = w.solid;
   const Vec2 g = w.scene.body_force.at(w.t);
 
-  // 0. Neighbourhood at x_n (reorders particles and their solid state together).
-  w.rebuildNeighbourhood();
+  // 0. Neighbourhood at x_n (reorders particles and their solid state together). The
+  //    total-Lagrangian bodies keep their reference neighbours and need none.
+  if (any_updated_) w.rebuildNeighbourhood();
   const NeighborList& nl = w.nl;
   const Index n = ps.n_real;
 
+  // Updated-Lagrangian bodies (the paper's), phases 1-3.
   // 1. Kernel correction B at x_n, velocity gradient of u_n (Bonet & Lok) and continuity.
-  computeKernelCorrection(ps, nl, B_);
-  computeSolidVelocityGradient(ps, nl, ps.v, B_, L_);
-  computeSolidDensityRate(ps, nl, ps.v, drho_);
+  if (any_updated_) {
+    computeKernelCorrection(ps, nl, B_);
+    computeSolidVelocityGradient(ps, nl, ps.v, B_, L_);
+    computeSolidDensityRate(ps, nl, ps.v, drho_);
+  }
 
   // 2. Deviatoric stress by the Jaumann rate (Eqs. 5-7), density, pressure from the equation
   //    of state, total stress sigma = -p I + S (Eq. 4) and artificial stress (Monaghan 2000).
   sigma_.assign(n, Mat2::Zero());
   R_.assign(n, Mat2::Zero());
-  for (Index i = 0; i < n; ++i) {
-    if (ps.kind[i] != Kind::elastic) continue;
+  for (Index i = 0; i < n && any_updated_; ++i) {
+    if (ps.kind[i] != Kind::elastic || total_lagrangian_[ps.body[i]]) continue;
     const int b = ps.body[i];
     const ElasticModuli& e = moduli_[b];
     sol.S[i] = updateStress(sol.S[i], L_[i], e.G, dt);
@@ -76,7 +84,10 @@ StepReport SolidScheme::step(World& w, Real dt, bool want_forces) {
   }
 
   // 3. Momentum (Eqs. 3, 16, with the correction B): du/dt = div(sigma) / rho + g.
-  computeStressDivergence(ps, nl, sigma_, B_, R_, as_, accel_);
+  if (any_updated_) computeStressDivergence(ps, nl, sigma_, B_, R_, as_, accel_);
+
+  // Total-Lagrangian bodies, phases 1-3 on the reference configuration.
+  if (any_total_) totalLagrangianForce(w);
 
   // 4. Kick, then drift with the new velocity; the clamp holds its particles at rest. The
   //    damping term -c u of quasi-static runs (method.damping) is taken implicitly,
@@ -89,7 +100,8 @@ StepReport SolidScheme::step(World& w, Real dt, bool want_forces) {
       ps.v[i] = Vec2::Zero();
       continue;
     }
-    ps.v[i] = damp * (ps.v[i] + dt * (accel_[i] + g));
+    const Vec2& a = total_lagrangian_[ps.body[i]] ? tl_accel_[i] : accel_[i];
+    ps.v[i] = damp * (ps.v[i] + dt * (a + g));
     ps.x[i] += dt * ps.v[i];
   }
   w.t += dt;
@@ -99,6 +111,34 @@ StepReport SolidScheme::step(World& w, Real dt, bool want_forces) {
   rep.pressure.converged = true;  // no pressure equation
   if (want_forces) rep.body_forces.assign(w.scene.bodies.size(), Vec2::Zero());
   return rep;
+}
+
+void SolidScheme::totalLagrangianForce(World& w) {
+  ParticleSet& ps = w.ps;
+  SolidState& sol = w.solid;
+  const Index n = ps.n_real;
+  // 1. Second-order gradient weights G_ij at the reference positions X = x0 (once; again
+  //    after the world reorders its particles).
+  if (!ref_.builtFor(ps))
+    buildReferenceGradient(w.scene, ps, sol, total_lagrangian_, w.kernel, ref_);
+
+  // 2. Deformation gradient F = I + grad_X u, u_n = x_n - X (mirrored across the clamp face),
+  //    and the St Venant-Kirchhoff stress P = F S(E); clamped particles carry none. The Cauchy
+  //    parts give the output's density rho0 / det F, pressure and deviatoric stress.
+  computeDeformationGradient(ps, sol, ref_, F_);
+  P_.assign(n, Mat2::Zero());
+  for (Index i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::elastic || !total_lagrangian_[ps.body[i]]) continue;
+    const ElasticModuli& e = moduli_[ps.body[i]];
+    if (!sol.clamped[i]) P_[i] = firstPiolaKirchhoff(F_[i], e);
+    const CauchyParts c = cauchyParts(F_[i], e);
+    ps.rho[i] = e.rho0 / F_[i].determinant();
+    ps.p[i] = c.p;
+    sol.S[i] = c.S;
+  }
+
+  // 3. Momentum: the conjugate force of the discrete strain energy, du/dt = div_X P / rho0.
+  computeTotalLagrangianForce(ps, ref_, P_, tl_accel_);
 }
 
 std::optional<Diagnosis> SolidScheme::checkSolid(const World& w) const {

@@ -36,6 +36,12 @@ void checkRunnable(const Scene& scene) {
                           "an elastic body in a fluid must be incompressible (poisson_ratio "
                           "0.5, the paper's leaflet: its pressure comes from the fluid's "
                           "projection); a compressible solid in a fluid is not supported yet"});
+    if (scene.fluid && body.material &&
+        body.material->formulation == Material::Formulation::total_lagrangian)
+      problems.push_back({"/bodies/" + std::to_string(b) + "/material/formulation", "not_supported",
+                          "the total-Lagrangian solid runs in solid-only scenes (\"fluid\": "
+                          "null) for now; an elastic body in a fluid uses \"formulation\": "
+                          "\"updated_lagrangian\""});
   }
   for (std::size_t b = 0; b < scene.bodies.size() && !scene.fluid; ++b) {
     const Body& body = scene.bodies[b];
@@ -206,8 +212,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
     // Elastic bodies in the fluid are sub-stepped inside the fluid step, unless the scene
     // turns that off: then every step is a solid step with its own projection.
     if (const SolidSubstepper* sub = S.scheme.solid();
-        sub && scene.method.solid_substeps == Method::SolidSubsteps::off &&
-        sub->timeStep() < tl.dt)
+        sub && scene.method.solid_substeps == Method::SolidSubsteps::off && sub->timeStep() < tl.dt)
       tl.dt = sub->timeStep(), tl.binding = "solid_wave_speed";
     if (S.wcsph) {
       const Real dta = S.wcsph->acousticTimeStep(w);

@@ -79,10 +79,15 @@ struct Shape {
 };
 
 struct Material {
+  // updated_lagrangian: the paper's rate form (Jaumann stress, current neighbours, Bonet-Lok
+  // correction); total_lagrangian: St Venant-Kirchhoff on the reference configuration with a
+  // second-order gradient (solid-only scenes for now).
+  enum class Formulation { updated_lagrangian, total_lagrangian };
   Real density = 1056.0;
   Real shear_modulus = 1.2e6;
   Real poisson_ratio = 0.5;      // 0.5: incompressible, pressure from the projection
-  Real artificial_stress = 0.3;  // Monaghan/Gray epsilon; 0 turns it off
+  Real artificial_stress = 0.3;  // Monaghan/Gray epsilon; 0 turns it off (updated_lagrangian)
+  Formulation formulation = Formulation::updated_lagrangian;
 };
 
 struct Body {

@@ -10,11 +10,17 @@
 // Stress and density play the role of positions (they integrate the velocity), so this is a
 // leapfrog: second-order accurate in the oscillation's phase and without secular damping of
 // an elastic oscillation below the stability limit dt <= 0.25 h / c (solidTimeStep).
+//
+// Bodies with material.formulation "total_lagrangian" (total_lagrangian_operators.hpp) take
+// their stress from the deformation gradient at x_n instead, in the same kick-drift step:
+//   F_n from x_n - X, P_n = P(F_n), u_{n+1} = u_n + dt (div_X P_n / rho0 + g), x_{n+1} = ...
+// (a symplectic Euler step of a Hamiltonian system: no secular drift of the energy).
 #include <optional>
 #include <vector>
 
 #include "mitralsph/materials/elastic_solid.hpp"
 #include "mitralsph/operators/solid_operators.hpp"
+#include "mitralsph/operators/total_lagrangian_operators.hpp"
 #include "mitralsph/schemes/isph_scheme.hpp"
 #include "mitralsph/sim/diagnosis.hpp"
 #include "mitralsph/sim/world.hpp"
@@ -43,14 +49,23 @@ class SolidScheme {
   static constexpr Real kArtificialViscosity = 0.1;
 
  private:
-  std::vector<ElasticModuli> moduli_;  // per scene body (zero for wall bodies)
-  std::vector<Real> epsilon_;          // artificial stress per scene body
+  // Total-Lagrangian phases of step(): F, P and the conjugate force of those bodies' particles
+  // into tl_accel_; their density, pressure and deviatoric stress for output.
+  void totalLagrangianForce(World& w);
+
+  std::vector<ElasticModuli> moduli_;   // per scene body (zero for wall bodies)
+  std::vector<Real> epsilon_;           // artificial stress per scene body
+  std::vector<char> total_lagrangian_;  // per scene body: material.formulation
+  bool any_updated_ = false, any_total_ = false;
   Real c_max_ = 0;
   ArtificialStressParams as_;
   // Per-step scratch.
   std::vector<Mat2> B_, L_, sigma_, R_;
   std::vector<Real> drho_;
   std::vector<Vec2> accel_;
+  ReferenceGradient ref_;
+  std::vector<Mat2> F_, P_;
+  std::vector<Vec2> tl_accel_;
 };
 
 }  // namespace mitralsph

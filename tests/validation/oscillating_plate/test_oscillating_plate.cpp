@@ -6,147 +6,19 @@
 // MITRALSPH_PLATE_H_OVER_DX (default 10) changes the resolution of the period test, for the
 // convergence benchmark (tests/bench/oscillating_plate.py), which reads its PLATE_RESULT line.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <limits>
-#include <map>
-#include <nlohmann/json.hpp>
-#include <stop_token>
 #include <vector>
 
-#include "mitralsph/io/result_series.hpp"
-#include "mitralsph/io/result_writer.hpp"
-#include "mitralsph/particles/particle_kind.hpp"
-#include "mitralsph/scene/scene_json.hpp"
-#include "mitralsph/sim/simulation.hpp"
-#include "validation/channel_run.hpp"
+#include "validation/plate_run.hpp"
 
 namespace mitralsph::validation {
 namespace {
 
-constexpr double kL = 0.2, kH = 0.02, kE = 2e6, kNu = 0.3975, kRho = 1000;
-constexpr double kPeriod = 0.2541;  // thin-plate theory (validation.md)
-constexpr double kY0 = 0.09;        // the plate's lower surface
-constexpr double kKL = 1.875;       // first cantilever mode, k L
-
-double modeShape(double x) {  // f(x) of validation.md
-  const double k = kKL / kL, kl = kKL;
-  return (std::sin(kl) + std::sinh(kl)) * (std::cos(k * x) - std::cosh(k * x)) -
-         (std::cos(kl) + std::cosh(kl)) * (std::sin(k * x) - std::sinh(k * x));
-}
-
-struct PlateRun {
-  RunSummary summary;
-  std::vector<double> t, tip;      // tip deflection: mean y of the free end's column - rest y
-  std::vector<double> clump;       // per frame: min pair distance / dx (1 on the lattice)
-  std::vector<double> tip_series;  // /bodies/plate/tip as written (T x 2, row-major)
-  double wall_s = 0, dx = 0;
-  long particles = 0;
-};
-
-struct PlateCase {
-  int h_over_dx = 10;
-  double eps = 0.3;    // material.artificial_stress
-  double v_f = 0.01;   // initial bending-mode velocity V_f (0: at rest)
-  double g = 0;        // body force -g along y, m/s^2
-  double damping = 0;  // method.damping, 1/s
-  double end = 1.8 * kPeriod, output_interval = 0.002;
-};
-
-PlateRun runPlate(const PlateCase& c) {
-  namespace fs = std::filesystem;
-  const int h_over_dx = c.h_over_dx;
-  const double eps = c.eps, v_f = c.v_f;
-  const double dx = kH / h_over_dx, clamp = 4 * dx;
-  const double G = kE / (2 * (1 + kNu));
-  const nlohmann::json sym = {{"type", "symmetry"}};
-  const nlohmann::json j = {
-      {"fluid", nullptr},
-      {"body_force", {{"amplitude", {0.0, -c.g}}, {"waveform", "constant"}}},
-      {"domain",
-       {{"length", 0.3},
-        {"height", 0.2},
-        {"left", sym},
-        {"right", sym},
-        {"bottom", sym},
-        {"top", sym}}},
-      {"bodies",
-       {{{"name", "plate"},
-         {"kind", "elastic"},
-         {"shape", {{"type", "rectangle"}, {"min", {0.0, kY0}}, {"max", {clamp + kL, kY0 + kH}}}},
-         {"clamp",
-          {{"type", "rectangle"}, {"min", {0.0, kY0 - dx}}, {"max", {clamp, kY0 + kH + dx}}}},
-         {"material",
-          {{"density", kRho},
-           {"shear_modulus", G},
-           {"poisson_ratio", kNu},
-           {"artificial_stress", eps}}}}}},
-      {"probes", nullptr},
-      {"method", {{"damping", c.damping}}},
-      {"resolution", {{"dx", dx}}},
-      {"time", {{"end", c.end}, {"output_interval", c.output_interval}}},
-  };
-  const fs::path out = fs::temp_directory_path() / ("mitralsph_plate_" + std::to_string(h_over_dx) +
-                                                    "_" + std::to_string(::getpid()) + ".h5");
-  PlateRun run;
-  run.dx = dx;
-  const double K = kE / (3 * (1 - 2 * kNu)), c0 = std::sqrt(K / kRho);
-  {
-    RunOptions opt;
-    opt.output = out;
-    opt.threads = testThreads();
-    // v_y(x) = V_f c0 f(x) / f(L), x from the clamp's edge (validation.md).
-    opt.initial_velocity = [&](int, const Vec2& x) {
-      const double s = std::max(0.0, x.x() - clamp);
-      return Vec2(0, v_f * c0 * modeShape(s) / modeShape(kL));
-    };
-    Simulation sim(loadScene(j), opt);
-    FrameCollector obs;
-    run.summary = sim.run({}, std::stop_token{}, obs);
-    run.wall_s = run.summary.wall_s;
-    run.particles = run.summary.particles;
-  }
-  const auto frames = listFrames(out);
-  std::vector<std::int64_t> tip_ids;
-  double tip_rest = 0;
-  for (const FrameSummary& fs_ : frames) {
-    const FrameArrays f = readFrame(out, fs_.index, {"position", "kind", "id"});
-    const std::size_t n = f.id.size();
-    std::vector<Vec2> xs;
-    std::map<std::int64_t, Vec2> by_id;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (f.kind[i] != static_cast<int>(Kind::elastic)) continue;
-      const Vec2 x(f.position[2 * i], f.position[2 * i + 1]);
-      xs.push_back(x);
-      by_id[f.id[i]] = x;
-    }
-    if (tip_ids.empty()) {  // the free end's column at t = 0
-      double xmax = -1;
-      for (const Vec2& x : xs) xmax = std::max(xmax, x.x());
-      for (const auto& [id, x] : by_id)
-        if (x.x() > xmax - 0.5 * dx) tip_ids.push_back(id), tip_rest += x.y();
-      tip_rest /= tip_ids.size();
-    }
-    double y = 0;
-    for (auto id : tip_ids) y += by_id.at(id).y();
-    run.t.push_back(fs_.time);
-    run.tip.push_back(y / tip_ids.size() - tip_rest);
-    double dmin = std::numeric_limits<double>::infinity();
-    for (std::size_t a = 0; a < xs.size(); ++a)
-      for (std::size_t b = a + 1; b < xs.size(); ++b)
-        dmin = std::min(dmin, (xs[a] - xs[b]).squaredNorm());
-    run.clump.push_back(std::sqrt(dmin) / dx);
-  }
-  if (const auto tip = readResultSeries(out, "bodies/plate/tip")) run.tip_series = tip->values;
-  fs::remove(out);
-  fs::remove(xdmfPathFor(out));
-  return run;
-}
+using namespace plate;
 
 // Times where the tip crosses zero (linear interpolation) and the extreme of each half swing.
 struct Swings {
@@ -179,56 +51,89 @@ int plateResolution() {
   return s && std::atoi(s) > 0 ? std::atoi(s) : 10;
 }
 
-// Issue 3 asks for the period within 3% of thin-plate theory and an amplitude decay below 2%
-// per period. This test asserts what the solid meets today: it oscillates, stays regular
-// (no clumping: min pair distance above 0.6 dx) and keeps its amplitude (decay < 2%). The
-// period is printed against theory; measured at H/dx = 10: +7.7% (0.2737 s), not yet within
-// the 3% that issue 3 needs (tests/bench/oscillating_plate.py runs the convergence ladder).
-TEST(OscillatingPlate, OscillatesRegularlyAndKeepsItsAmplitude) {
+struct PlateSwing {
+  double period = 0, period_err = 0, decay = 0, amp = 0, min_clump = 0;
+};
+
+// Runs the plate at V_f = 0.01 and measures its period (zero crossings k and k + 2, averaged
+// over all such pairs) and its amplitude decay per period (half-swing peaks a period apart);
+// prints both against theory and checks the written tip series.
+PlateSwing swingPlate(const std::string& formulation) {
   const int res = plateResolution();
   PlateCase c;
   c.h_over_dx = res;
   c.end = platePeriods() * kPeriod;
+  c.formulation = formulation;
   const PlateRun r = runPlate(c);
-  ASSERT_EQ(r.summary.outcome, RunSummary::Outcome::finished)
+  PlateSwing out;
+  EXPECT_EQ(r.summary.outcome, RunSummary::Outcome::finished)
       << (r.summary.diagnosis ? r.summary.diagnosis->message : "");
   const Swings s = swings(r);
-  ASSERT_GE(s.crossings.size(), 3u) << "the tip did not oscillate";
-  // Crossings k and k+2 are one period apart; average over all such pairs.
-  double period = 0;
+  EXPECT_GE(s.crossings.size(), 3u) << "the tip did not oscillate";
+  if (s.crossings.size() < 3) return out;
   int m = 0;
   for (std::size_t k = 0; k + 2 < s.crossings.size(); ++k, ++m)
-    period += s.crossings[k + 2] - s.crossings[k];
-  period /= m;
+    out.period += s.crossings[k + 2] - s.crossings[k];
+  out.period /= m;
   // Peaks of half swings (the first is the initial upswing); compare swings a period apart.
-  double decay = 0;
   int nd = 0;
   for (std::size_t k = 0; k + 2 < s.peaks.size(); ++k, ++nd)
-    decay += 1 - s.peaks[k + 2] / s.peaks[k];
-  decay = nd ? decay / nd : 0;
-  const double amp = *std::max_element(s.peaks.begin(), s.peaks.end());
-  const double period_err = period / kPeriod - 1;
-  const double min_clump = *std::min_element(r.clump.begin(), r.clump.end());
+    out.decay += 1 - s.peaks[k + 2] / s.peaks[k];
+  out.decay = nd ? out.decay / nd : 0;
+  out.amp = *std::max_element(s.peaks.begin(), s.peaks.end());
+  out.period_err = out.period / kPeriod - 1;
+  out.min_clump = *std::min_element(r.clump.begin(), r.clump.end());
   std::printf(
-      "Oscillating plate H/dx = %d: %ld particles, %ld steps, %.1f s wall; period %.4f s "
+      "Oscillating plate (%s) H/dx = %d: %ld particles, %ld steps, %.1f s wall; period %.4f s "
       "(theory %.4f, error %+.2f%%), amplitude %.4f m (theory ~%.4f), decay per period %.2f%%, "
       "min pair distance %.2f dx\n",
-      res, r.particles, r.summary.steps, r.wall_s, period, kPeriod, 100 * period_err, amp, 0.0231,
-      100 * decay, min_clump);
+      formulation.c_str(), res, r.particles, r.summary.steps, r.wall_s, out.period, kPeriod,
+      100 * out.period_err, out.amp, 0.0231, 100 * out.decay, out.min_clump);
   std::printf(
-      "PLATE_RESULT {\"h_over_dx\": %d, \"particles\": %ld, \"steps\": %ld, \"wall_s\": %.3f, "
-      "\"period\": %.6f, \"period_error\": %.6f, \"amplitude\": %.6f, \"decay_per_period\": "
-      "%.6f, \"min_pair_distance_dx\": %.4f}\n",
-      res, r.particles, r.summary.steps, r.wall_s, period, period_err, amp, decay, min_clump);
-  std::printf("[oscillating plate] period error %+.2f%% (issue 3 target: within 3%%; %s)\n",
-              100 * period_err, std::abs(period_err) < 0.03 ? "met" : "not yet met");
-  EXPECT_LT(decay, 0.02);
-  EXPECT_GT(min_clump, 0.6);
+      "PLATE_RESULT {\"formulation\": \"%s\", \"h_over_dx\": %d, \"particles\": %ld, "
+      "\"steps\": %ld, \"wall_s\": %.3f, \"period\": %.6f, \"period_error\": %.6f, "
+      "\"amplitude\": %.6f, \"decay_per_period\": %.6f, \"min_pair_distance_dx\": %.4f}\n",
+      formulation.c_str(), res, r.particles, r.summary.steps, r.wall_s, out.period, out.period_err,
+      out.amp, out.decay, out.min_clump);
   // /bodies/plate/tip follows the free end's corner particle (farthest from the clamp; ties to
   // the smallest id): its deflection is the free end column's within 5% of the amplitude.
-  ASSERT_EQ(r.tip_series.size(), 2 * r.t.size());
-  for (std::size_t k = 0; k < r.t.size(); ++k)
-    EXPECT_NEAR(r.tip_series[2 * k + 1] - r.tip_series[1], r.tip[k], 0.05 * amp) << "frame " << k;
+  EXPECT_EQ(r.tip_series.size(), 2 * r.t.size());
+  for (std::size_t k = 0; k < r.t.size() && r.tip_series.size() == 2 * r.t.size(); ++k)
+    EXPECT_NEAR(r.tip_series[2 * k + 1] - r.tip_series[1], r.tip[k], 0.05 * out.amp)
+        << "frame " << k;
+  return out;
+}
+
+// The paper's updated-Lagrangian solid: it oscillates, stays regular (no clumping: min pair
+// distance above 0.6 dx) and keeps its amplitude (decay < 2%), but its period is long:
+// measured at H/dx = 10, +7.7% (0.2737 s), outside issue 3's 3%. The first-order kernel
+// correction under-reads the surface layers' bending strain (README, "Elastic solid"); the
+// total-Lagrangian test below meets the 3%. The period is printed, not asserted.
+TEST(OscillatingPlate, OscillatesRegularlyAndKeepsItsAmplitude) {
+  const PlateSwing s = swingPlate("updated_lagrangian");
+  std::printf(
+      "[oscillating plate, updated_lagrangian] period error %+.2f%% (issue 3 target: "
+      "within 3%%; %s), decay per period %.2f%%\n",
+      100 * s.period_err, std::abs(s.period_err) < 0.03 ? "met" : "not met", 100 * s.decay);
+  EXPECT_LT(s.decay, 0.02);
+  EXPECT_GT(s.min_clump, 0.6);
+}
+
+// Issue 3's criteria, with material.formulation "total_lagrangian" (second-order reference
+// gradient, clamp on its face): period within 3% of thin-plate theory at H/dx = 10 and an
+// amplitude decay below 2% per period. Measured: +1.3%, decay 0.1%. Thin-plate theory is not
+// the 2D solid's exact period (Timoshenko's shear and rotary inertia add ~1%); the
+// standalone replica (tests/bench/plate_error_sources.cpp) gives +3.1 / +1.3 / +0.7% at
+// H/dx = 5 / 10 / 20.
+TEST(OscillatingPlate, TotalLagrangianPeriodWithin3PercentOfThinPlateTheory) {
+  const PlateSwing s = swingPlate("total_lagrangian");
+  std::printf(
+      "[oscillating plate, total_lagrangian] period error %+.2f%% (bound 3%%), decay "
+      "per period %.2f%% (bound 2%%)\n",
+      100 * s.period_err, 100 * s.decay);
+  EXPECT_LT(std::abs(s.period_err), 0.03);
+  EXPECT_LT(s.decay, 0.02);
+  EXPECT_GT(s.min_clump, 0.6);
 }
 
 // The tensile instability of the updated-Lagrangian solid (Monaghan 2000; Gray et al. 2001):

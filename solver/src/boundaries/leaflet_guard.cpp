@@ -30,7 +30,10 @@ std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState
     if (columns.size() < 2) continue;
     MidSurface s;
     s.body = body;
-    for (const auto& [col, c] : columns) s.points.push_back(c.first / c.second);
+    for (const auto& [col, c] : columns) {
+      s.points.push_back(c.first / c.second);
+      s.columns.push_back(col);
+    }
     s.lo = s.hi = s.points.front();
     for (const Vec2& p : s.points) s.lo = s.lo.cwiseMin(p), s.hi = s.hi.cwiseMax(p);
     out.push_back(std::move(s));
@@ -38,14 +41,20 @@ std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState
   return out;
 }
 
-void sideOfSurfaces(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real reach,
-                    std::vector<signed char>& side) {
+namespace {
+
+// Side of each real fluid particle, and where its nearest surface point is.
+void locate(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real reach,
+            std::vector<signed char>& side, std::vector<int>* surf, std::vector<int>* seg,
+            std::vector<Real>* at) {
   side.assign(ps.n_real, 0);
+  if (surf) surf->assign(ps.n_real, -1), seg->assign(ps.n_real, -1), at->assign(ps.n_real, 0);
   for (Index i = 0; i < ps.n_real; ++i) {
     if (ps.kind[i] != Kind::fluid) continue;
     const Vec2 x = ps.x[i];
     Real best = reach;
-    for (const MidSurface& s : surfaces) {
+    for (std::size_t si = 0; si < surfaces.size(); ++si) {
+      const MidSurface& s = surfaces[si];
       if (x.x() < s.lo.x() - reach || x.x() > s.hi.x() + reach || x.y() < s.lo.y() - reach ||
           x.y() > s.hi.y() + reach)
         continue;
@@ -59,8 +68,59 @@ void sideOfSurfaces(const ParticleSet& ps, const std::vector<MidSurface>& surfac
         // Beyond the root or the tip the side is not defined: the fluid flows around the tip.
         const bool end = (k == 0 && t <= 0) || (k + 1 == m && t >= 1);
         side[i] = end ? 0 : (cross(d, x - a) > 0 ? 1 : -1);
+        if (surf) (*surf)[i] = static_cast<int>(si), (*seg)[i] = static_cast<int>(k), (*at)[i] = t;
       }
     }
+  }
+}
+
+}  // namespace
+
+void sideOfSurfaces(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real reach,
+                    std::vector<signed char>& side) {
+  locate(ps, surfaces, reach, side, nullptr, nullptr, nullptr);
+}
+
+void shieldAcrossSurfaces(const ParticleSet& ps, const NeighborList& nl,
+                          const std::vector<MidSurface>& surfaces, Real reach,
+                          FluidShield& shield) {
+  std::vector<signed char> side;
+  locate(ps, surfaces, reach, side, &shield.surface, &shield.segment, &shield.at);
+  shield.across.assign(nl.pairs(), 0);
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (side[i] == 0) continue;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.j[k];  // images (j >= n_real) lie beyond a domain side, not a body
+      if (j < ps.n_real && side[j] == -side[i] && shield.surface[j] == shield.surface[i])
+        shield.across[k] = 1;
+    }
+  }
+}
+
+void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
+                       const std::vector<MidSurface>& surfaces, const std::vector<Vec2>& u,
+                       FluidShield& shield) {
+  // Column means of u, per surface point.
+  std::map<std::pair<int, int>, std::pair<Vec2, int>> acc;
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] != Kind::elastic || solid.column[i] < 0) continue;
+    auto& c = acc[{ps.body[i], solid.column[i]}];
+    if (c.second == 0) c.first = Vec2::Zero();
+    c.first += u[i];
+    ++c.second;
+  }
+  std::vector<std::vector<Vec2>> pv(surfaces.size());
+  for (std::size_t si = 0; si < surfaces.size(); ++si)
+    for (int col : surfaces[si].columns) {
+      const auto& c = acc[{surfaces[si].body, col}];
+      pv[si].push_back(c.second > 0 ? Vec2(c.first / c.second) : Vec2(Vec2::Zero()));
+    }
+  shield.v.assign(ps.n_real, Vec2::Zero());
+  for (Index i = 0; i < ps.n_real; ++i) {
+    const int si = shield.surface[i], k = shield.segment[i];
+    if (si < 0) continue;
+    const Real t = shield.at[i];
+    shield.v[i] = (1 - t) * pv[si][k] + t * pv[si][k + 1];
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/operators/fluid_operators.hpp"
 
 namespace mitralsph {
@@ -60,8 +61,10 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
     } else if (!std::isnan(fixed)) {
       val[0] = 1;
       rhs = fixed;
-    } else if (isContinuum(ps.kind[i])) {  // fluid, and the solid of elastic bodies
+    } else if (isContinuum(ps.kind[i]) && !(in.clamped && (*in.clamped)[i])) {
+      // fluid, and the unclamped solid of elastic bodies
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        if (in.shield && in.shield->isAcross(k)) continue;
         const Index j = nl.j[k];
         const Real r2 = nl.r[k] * nl.r[k];
         const Real rs = ps.rho[i] + ps.rho[j];
@@ -79,12 +82,14 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
         rhs = -(in.relaxation * (r0 - ps.rho[i]) - in.dt * (*in.drho)[i]) / (r0 * in.dt * in.dt);
       }
     } else {
-      // Extrapolation row (walls, inlet buffer).
+      // Extrapolation row (walls, inlet buffer, and a body's clamped particles: they never
+      // move, so no pressure gradient can correct their velocity; they are wall).
       const Vec2 ga = in.g - (*in.accel)[i];
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
         if (!(isFluidPhase(ps.kind[j]) || ps.kind[j] == Kind::elastic) || ps.owner[j] == i)
           continue;
+        if (in.clamped && (*in.clamped)[ps.owner[j]]) continue;  // wall-like itself
         // Weighted by mass relative to the wall particle's (the fluid's): 1 on the fluid's
         // lattice, so the average stays a volume average where an elastic body's finer
         // lattice (or a cut-cell fluid particle) is among the neighbours.

@@ -1,5 +1,6 @@
 #include "mitralsph/operators/fluid_operators.hpp"
 
+#include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/boundaries/morris_wall.hpp"
 
 namespace mitralsph {
@@ -21,7 +22,8 @@ void computeDensity(const ParticleSet& ps, const NeighborList& nl, Real W0, Real
 }
 
 void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
-                                const ViscousParams& vp, std::vector<Vec2>& acc) {
+                                const ViscousParams& vp, std::vector<Vec2>& acc,
+                                const FluidShield* shield) {
   const Real mu = vp.mu, eta2 = vp.eta2, da_min = vp.da_min;
   acc.resize(ps.size());
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
@@ -49,6 +51,8 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
           const Real da =
               morrisFluidDistance(ps.x[i], ps.x[j], ps.wall_normal[j], ps.wall_depth[j]);
           du = morrisVelocityDifference(ui, ps.wall_velocity[j], da, ps.wall_depth[j], da_min);
+        } else if (shield && shield->isAcross(k)) {
+          du = ui - shield->v[i];  // the body between i and j, no slip
         } else {
           du = ui - ps.v[j];
         }
@@ -63,7 +67,7 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
 }
 
 void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std::vector<Vec2>& u,
-                        std::vector<Real>& drho) {
+                        std::vector<Real>& drho, const FluidShield* shield) {
   drho.resize(ps.size());
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
@@ -71,7 +75,9 @@ void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std
     if (isContinuum(ps.kind[i])) {
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
-        s += ps.m[j] / ps.rho[j] * nl.F[k] * (u[i] - u[j]).dot(nl.rij[k]);
+        // Across a thin body j stands for the body: no flow through it.
+        const Vec2 uj = shield && shield->isAcross(k) ? shield->v[i] : u[j];
+        s += ps.m[j] / ps.rho[j] * nl.F[k] * (u[i] - uj).dot(nl.rij[k]);
       }
       s *= ps.rho[i];
     }
@@ -80,7 +86,8 @@ void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std
 }
 
 void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
-                                 Method::PressureGradient form, std::vector<Vec2>& acc) {
+                                 Method::PressureGradient form, std::vector<Vec2>& acc,
+                                 const FluidShield* shield) {
   const bool difference = form == Method::PressureGradient::difference;
   acc.resize(ps.size());
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
@@ -89,13 +96,16 @@ void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
     if (isContinuum(ps.kind[i]) && difference) {
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
+        if (shield && shield->isAcross(k)) continue;  // P_j taken as P_i: no term
         a -= (ps.m[j] / ps.rho[j] * (ps.p[j] - ps.p[i]) * nl.F[k] / ps.rho[i]) * nl.rij[k];
       }
     } else if (isContinuum(ps.kind[i])) {
       const Real pi = ps.p[i] / (ps.rho[i] * ps.rho[i]);
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
-        a -= (ps.m[j] * (pi + ps.p[j] / (ps.rho[j] * ps.rho[j])) * nl.F[k]) * nl.rij[k];
+        // Across a thin body P_j and rho_j are taken as i's (the body is a wall there).
+        const Real pj = shield && shield->isAcross(k) ? pi : ps.p[j] / (ps.rho[j] * ps.rho[j]);
+        a -= (ps.m[j] * (pi + pj) * nl.F[k]) * nl.rij[k];
       }
     }
     acc[i] = a;
@@ -103,7 +113,7 @@ void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
 }
 
 void computeXsphVelocity(const ParticleSet& ps, const NeighborList& nl, Real eps,
-                         std::vector<Vec2>& out) {
+                         std::vector<Vec2>& out, const FluidShield* shield) {
   out.resize(ps.size());
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
@@ -112,7 +122,7 @@ void computeXsphVelocity(const ParticleSet& ps, const NeighborList& nl, Real eps
       Vec2 s = Vec2::Zero();
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
-        if (!isFluidPhase(ps.kind[j])) continue;
+        if (!isFluidPhase(ps.kind[j]) || (shield && shield->isAcross(k))) continue;
         s += (2 * ps.m[j] / (ps.rho[i] + ps.rho[j]) * nl.W[k]) * (ps.v[j] - ps.v[i]);
       }
       u += eps * s;

@@ -45,7 +45,7 @@ const nlohmann::json& defaultSceneJson() {
   "time": {"end": 1.0, "output_interval": 0.01, "cfl": 0.2},
   "method": {"scheme": "isph", "kernel": "cubic_spline", "xsph_epsilon": 0.5,
              "pressure_gradient": "difference", "shifting": 2, "density_relaxation": 1,
-             "solid_substeps": "auto"},
+             "solid_substeps": "auto", "coupling_passes": 2},
   "probes": [
     {"name": "upstream", "type": "point", "at": [0.0, 0.01]},
     {"name": "downstream", "type": "point", "at": [0.0305, 0.01]},

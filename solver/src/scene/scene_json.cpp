@@ -153,6 +153,7 @@ Scene sceneFromJson(const nlohmann::json& filled) {
   scene.method.solid_substeps = m.at("solid_substeps") == "off" ? Method::SolidSubsteps::off
                                                                 : Method::SolidSubsteps::automatic;
   scene.method.damping = m.value("damping", 0.0);
+  scene.method.coupling_passes = static_cast<int>(m.value("coupling_passes", 2.0));
   for (const json& p : filled.value("probes", json::array())) {
     Probe probe;
     probe.name = p.at("name").get<std::string>();

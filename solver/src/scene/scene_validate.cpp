@@ -120,11 +120,10 @@ void checkTime(JsonChecker& check, const json& scene) {
 
 void checkMethod(JsonChecker& check, const json& scene) {
   const json* method = check.member(scene, "", "method", Presence::required);
-  if (!method ||
-      !check.object(*method, "/method",
-                    {"scheme", "kernel", "xsph_epsilon", "pressure_gradient", "shifting",
-                     "density_relaxation", "solid_substeps", "sound_speed",
-                     "density_diffusion", "damping"}))
+  if (!method || !check.object(*method, "/method",
+                               {"scheme", "kernel", "xsph_epsilon", "pressure_gradient", "shifting",
+                                "density_relaxation", "solid_substeps", "coupling_passes",
+                                "sound_speed", "density_diffusion", "damping"}))
     return;
   check.enumeration(*method, "/method", "scheme", {"isph", "wcsph"}, Presence::required);
   check.number(*method, "/method", "sound_speed", Presence::optional, Range().atLeast(0.0));
@@ -136,10 +135,16 @@ void checkMethod(JsonChecker& check, const json& scene) {
                Range().atLeast(0.0).below(1.0));
   check.enumeration(*method, "/method", "pressure_gradient", {"symmetric", "difference"},
                     Presence::required);
-  check.number(*method, "/method", "shifting", Presence::required, Range().atLeast(0.0).atMost(10.0));
+  check.number(*method, "/method", "shifting", Presence::required,
+               Range().atLeast(0.0).atMost(10.0));
   check.number(*method, "/method", "density_relaxation", Presence::required,
                Range().atLeast(0.0).atMost(1.0));
   check.enumeration(*method, "/method", "solid_substeps", {"auto", "off"}, Presence::required);
+  if (const auto passes = check.number(*method, "/method", "coupling_passes", Presence::required,
+                                       Range().atLeast(1).atMost(4));
+      passes && *passes != std::floor(*passes))
+    check.report("/method/coupling_passes", "type",
+                 "must be a whole number of passes (1 to 4), got " + std::to_string(*passes));
   check.number(*method, "/method", "damping", Presence::optional, Range().atLeast(0.0));
 }
 
@@ -173,9 +178,9 @@ std::vector<SceneProblem> validateScene(const nlohmann::json& filled) {
   using namespace scene_detail;
   std::vector<SceneProblem> problems;
   JsonChecker check(problems);
-  if (!check.object(filled, "",
-                    {"fluid", "body_force", "domain", "bodies", "resolution", "time", "method",
-                     "probes"})) {
+  if (!check.object(
+          filled, "",
+          {"fluid", "body_force", "domain", "bodies", "resolution", "time", "method", "probes"})) {
     return problems;
   }
   SceneFacts facts;

@@ -36,8 +36,12 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   const NeighborList& nl = w.nl;
   const Index n = ps.n_real;
   if (solid_) {
-    // Which side of each thin body the fluid near it is on, to count crossings.
-    sideOfSurfaces(ps, buildMidSurfaces(ps, w.solid), 2 * w.disc.h, side_before_);
+    // Which side of each thin body the fluid near it is on (to count crossings), and the
+    // fluid pairs that reach through a body: they see the body instead (leaflet_guard.hpp).
+    const std::vector<MidSurface> surfaces = buildMidSurfaces(ps, w.solid);
+    sideOfSurfaces(ps, surfaces, 2 * w.disc.h, side_before_);
+    shieldAcrossSurfaces(ps, nl, surfaces, 2 * w.disc.h, shield_);
+    setShieldVelocity(ps, w.solid, surfaces, ps.v, shield_);
     restDensities(ps, body_density_, rho0_, rest_);
     computeContinuumDensity(ps, nl, w.W0(), rest_, ps.rho);
   } else {
@@ -47,7 +51,8 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   // 1. Predictor (Eqs. 14, 17): u* = u_t + dt (T_f + g) for the fluid; boundaries keep
   //    their prescribed velocity.
   const ViscousParams vp{mu_, w.eta2(), 0.5 * std::min(w.disc.dx, w.disc.dy)};
-  computeViscousAcceleration(ps, nl, vp, visc_);
+  const FluidShield* shield = shield_.active() ? &shield_ : nullptr;
+  computeViscousAcceleration(ps, nl, vp, visc_, shield);
   u_old_.assign(ps.v.begin(), ps.v.begin() + n);
   u_star_.resize(ps.size());
   for (Index i = 0; i < n; ++i)
@@ -61,57 +66,38 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
         u_star_[i] = w.solid.clamped[i] ? Vec2(Vec2::Zero())
                                         : Vec2(w.solid.v_end[i] + dt * (visc_[i] + g + a_el[i]));
   }
-  ps.syncImages(u_star_);
-
-  // 2. Intermediate density from continuity (Eq. 19).
-  computeDensityRate(ps, nl, u_star_, drho_);
-
-  // 3. Pressure Poisson equation (Eqs. 13, 22), boundary rows from the boundaries.
-  dirichlet_.assign(n, std::numeric_limits<Real>::quiet_NaN());
-  accel_.assign(n, Vec2::Zero());
-  for (const OpenBoundary& ob : w.open)
-    for (Index i = 0; i < n; ++i) {
-      if (ps.kind[i] != ob.kind() || ob.frame().xi(ps.x[i]) >= 0) continue;
-      if (ob.isInlet())
-        accel_[i] = ob.acceleration(ps.x[i], w.t);
-      else
-        dirichlet_[i] = ob.outletPressure();
-    }
-  PressureInput in;
-  in.rho0 = rho0_;
-  in.dt = dt;
-  in.eta2 = w.eta2();
-  in.g = g;
-  in.relaxation = w.scene.method.density_relaxation;
-  in.drho = &drho_;
-  in.dirichlet = &dirichlet_;
-  in.accel = &accel_;
-  if (solid_) in.rest_density = &rest_;
-  report.pressure = pressure_.solve(ps, nl, in, w.layout_unchanged);
-  if (!report.pressure.converged) return report;
-
-  // 4. Projection (Eqs. 24, 25): u_{t+dt} = u* - dt grad(P) / rho.
-  std::swap(ps.v, u_star_);  // the pressure gradient acts on u*
-  computePressureAcceleration(ps, nl, w.scene.method.pressure_gradient, dp_);
-  for (Index i = 0; i < n; ++i)
-    if (ps.kind[i] == Kind::fluid) ps.v[i] += dt * dp_[i];
-  if (solid_) {
-    // The solid over the step: sub-steps of its deviatoric stress, holding the fluid's
-    // pressure and viscous accelerations and the body force.
-    for (Index i = 0; i < n; ++i) dp_[i] += visc_[i] + g;
-    // (advance() starts the solid from its velocity at the end of the last sub-step, not u*.)
-    report.solid_substeps =
-        std::max(1, static_cast<int>(std::ceil(dt / solid_->timeStep() - 1e-9)));
-    solid_->advance(w, dt, report.solid_substeps, dp_);
+  // Steps 2-4 are one pass. The projection models the solid as moving under the pressure
+  // gradient alone; its elastic response comes in the sub-steps after it. With elastic
+  // bodies each further pass restarts the solid from t and gives the projection the velocity
+  // the sub-steps produced (u*_s = v_s - dt a_p), so that fluid and solid agree on where the
+  // solid goes (a fixed-point iteration on the elastic part; the pressure stays monolithic).
+  const int passes = solid_ ? w.scene.method.coupling_passes : 1;
+  if (passes > 1) {
+    ustar_base_ = u_star_;
+    x_start_.assign(ps.x.begin(), ps.x.begin() + n);
+    v_end_start_ = w.solid.v_end;
+    S_start_ = w.solid.S;
   }
-  ps.syncImages(ps.v);
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass > 0) {
+      u_star_ = ustar_base_;
+      for (Index i = 0; i < n; ++i) {
+        if (ps.kind[i] != Kind::elastic) continue;
+        u_star_[i] = w.solid.clamped[i] ? Vec2(Vec2::Zero()) : Vec2(ps.v[i] - dt * dp_solid_[i]);
+        ps.x[i] = x_start_[i];
+      }
+      w.solid.v_end = v_end_start_;
+      w.solid.S = S_start_;
+    }
+    if (!project(w, dt, g, pass > 0, report)) return report;
+  }
   if (want_forces)
     report.body_forces = fluidForceOnBodies(ps, nl, vp, static_cast<int>(w.scene.bodies.size()));
 
   // 5. XSPH (Eq. 26) and the central-difference position update (Eq. 27). Buffers take
   //    their velocity at t + dt (prescribed, or extrapolated from the corrected fluid) and
   //    move by the same rule, so the interface neither opens nor compresses.
-  computeXsphVelocity(ps, nl, w.scene.method.xsph_epsilon, u_xsph_);
+  computeXsphVelocity(ps, nl, w.scene.method.xsph_epsilon, u_xsph_, shield);
   for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t + dt);
   ShiftingParams sh;
   sh.A = w.scene.method.shifting;
@@ -151,6 +137,64 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   w.t += dt;
   ++w.step;
   return report;
+}
+
+// Steps 2-4 of the projection (Eqs. 19, 22, 24, 25) from u* (u_star_), then the solid's
+// sub-steps over the step. `again`: a further coupling pass over the same particles.
+bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepReport& report) {
+  ParticleSet& ps = w.ps;
+  const NeighborList& nl = w.nl;
+  const Index n = ps.n_real;
+  const FluidShield* shield = shield_.active() ? &shield_ : nullptr;
+  ps.syncImages(u_star_);
+
+  // 2. Intermediate density from continuity (Eq. 19).
+  if (shield) setShieldVelocity(ps, w.solid, buildMidSurfaces(ps, w.solid), u_star_, shield_);
+  computeDensityRate(ps, nl, u_star_, drho_, shield);
+
+  // 3. Pressure Poisson equation (Eqs. 13, 22), boundary rows from the boundaries.
+  dirichlet_.assign(n, std::numeric_limits<Real>::quiet_NaN());
+  accel_.assign(n, Vec2::Zero());
+  for (const OpenBoundary& ob : w.open)
+    for (Index i = 0; i < n; ++i) {
+      if (ps.kind[i] != ob.kind() || ob.frame().xi(ps.x[i]) >= 0) continue;
+      if (ob.isInlet())
+        accel_[i] = ob.acceleration(ps.x[i], w.t);
+      else
+        dirichlet_[i] = ob.outletPressure();
+    }
+  PressureInput in;
+  in.rho0 = rho0_;
+  in.dt = dt;
+  in.eta2 = w.eta2();
+  in.g = g;
+  in.relaxation = w.scene.method.density_relaxation;
+  in.drho = &drho_;
+  in.dirichlet = &dirichlet_;
+  in.accel = &accel_;
+  if (solid_) in.rest_density = &rest_;
+  in.shield = shield;
+  if (solid_) in.clamped = &w.solid.clamped;
+  report.pressure = pressure_.solve(ps, nl, in, w.layout_unchanged || again);
+  if (!report.pressure.converged) return false;
+
+  // 4. Projection (Eqs. 24, 25): u_{t+dt} = u* - dt grad(P) / rho.
+  ps.v = u_star_;  // the pressure gradient acts on u*
+  computePressureAcceleration(ps, nl, w.scene.method.pressure_gradient, dp_, shield);
+  for (Index i = 0; i < n; ++i)
+    if (ps.kind[i] == Kind::fluid) ps.v[i] += dt * dp_[i];
+  if (solid_) {
+    // The solid over the step: sub-steps of its deviatoric stress, holding the fluid's
+    // pressure and viscous accelerations and the body force.
+    dp_solid_.assign(dp_.begin(), dp_.begin() + n);
+    for (Index i = 0; i < n; ++i) dp_[i] += visc_[i] + g;
+    // (advance() starts the solid from its velocity at the end of the last sub-step, not u*.)
+    report.solid_substeps =
+        std::max(1, static_cast<int>(std::ceil(dt / solid_->timeStep() - 1e-9)));
+    solid_->advance(w, dt, report.solid_substeps, dp_);
+  }
+  ps.syncImages(ps.v);
+  return true;
 }
 
 std::size_t IsphScheme::scratchBytes() const {

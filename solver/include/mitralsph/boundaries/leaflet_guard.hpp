@@ -14,6 +14,7 @@
 // sees the mass across that the summation density counts.)
 #include <vector>
 
+#include "mitralsph/neighbors/neighbor_list.hpp"
 #include "mitralsph/particles/particle_set.hpp"
 #include "mitralsph/particles/solid_state.hpp"
 
@@ -22,6 +23,7 @@ namespace mitralsph {
 struct MidSurface {
   int body = -1;
   std::vector<Vec2> points;                   // ordered along the long axis, root to tip
+  std::vector<int> columns;                   // SolidState::column of each point
   Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // bounding box of the points
 };
 
@@ -32,6 +34,35 @@ std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState
 // sign of the cross product of the surface's direction with the offset), 0 elsewhere.
 void sideOfSurfaces(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real reach,
                     std::vector<signed char>& side);
+
+// The thin body as a wall for the fluid pairs that reach through it. A fluid pair (i, j)
+// whose particles lie on opposite sides of a mid-surface is `across`: j's position still
+// fills i's kernel support (the summation density and the shifting count it, as they count
+// a wall's dummy particles), but its fields are a wall's as seen from i's side: its velocity
+// is the body's at the surface point nearest i (continuity and viscosity: no penetration,
+// no slip), its pressure is i's own (the pressure equation and the pressure gradient see no
+// jump through the body: dp/dn = 0 on each side, as at a wall). Without this the projection
+// connects the two sides through the body, and the pressure jump that should bend the
+// leaflet leaks through it while fluid is pushed across.
+struct FluidShield {
+  std::vector<unsigned char> across;  // per neighbour-list pair
+  std::vector<int> surface, segment;  // per real particle: nearest surface, segment (-1: none)
+  std::vector<Real> at;               // position along that segment, 0..1
+  std::vector<Vec2> v;                // per real particle: the body's velocity there
+  bool active() const { return !across.empty(); }
+  bool isAcross(Index k) const { return !across.empty() && across[k]; }
+};
+
+// Marks the pairs of `nl` that reach through a mid-surface (both particles real fluid
+// within `reach` of its interior, on opposite sides).
+void shieldAcrossSurfaces(const ParticleSet& ps, const NeighborList& nl,
+                          const std::vector<MidSurface>& surfaces, Real reach, FluidShield& shield);
+
+// The body's velocity at each shielded particle's nearest surface point, interpolated between
+// the column means of `u` (a per-particle velocity: the solid's predicted or current one).
+void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
+                       const std::vector<MidSurface>& surfaces, const std::vector<Vec2>& u,
+                       FluidShield& shield);
 
 // Fluid particles whose side flipped between two samples of the same particles.
 long countCrossings(const std::vector<signed char>& before, const std::vector<signed char>& after);

@@ -22,6 +22,8 @@
 
 namespace mitralsph {
 
+struct FluidShield;
+
 struct PressureInput {
   Real rho0 = 1000;
   Real dt = 0;
@@ -35,6 +37,11 @@ struct PressureInput {
   // Rest density per real particle where it differs from rho0 (an elastic body's material);
   // null: rho0 everywhere. Rows of elastic particles take no density-bias correction.
   const std::vector<Real>* rest_density = nullptr;
+  // Fluid pairs across a thin body: left out of the Laplacian (dp/dn = 0 on each side).
+  const FluidShield* shield = nullptr;
+  // Per real particle, nonzero where an elastic particle is clamped: it never moves, so the
+  // pressure gradient cannot correct its velocity; it takes a wall's extrapolation row.
+  const std::vector<char>* clamped = nullptr;
 };
 
 struct PressureStats {

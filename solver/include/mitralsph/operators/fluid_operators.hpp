@@ -11,6 +11,11 @@
 
 namespace mitralsph {
 
+struct FluidShield;  // boundaries/leaflet_guard.hpp: fluid pairs that reach through a body
+
+// The operators below take an optional shield: a pair across a thin body sees the body
+// (its velocity, i's own pressure) in place of the fluid particle beyond it.
+
 // Summation density rho_a = sum_b m_b W_ab (paper Eq. 9 with F = rho), self included.
 void computeDensity(const ParticleSet& ps, const NeighborList& nl, Real W0, Real rho0,
                     std::vector<Real>& rho);
@@ -24,23 +29,25 @@ struct ViscousParams {
   Real da_min = 0;  // lower bound of the fluid-wall distance in Eq. 28 (half a spacing)
 };
 void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
-                                const ViscousParams& vp, std::vector<Vec2>& acc);
+                                const ViscousParams& vp, std::vector<Vec2>& acc,
+                                const FluidShield* shield = nullptr);
 
 // Continuity with the intermediate velocity (paper Eq. 19):
 // (D rho*/Dt)_a = rho_a sum_b (m_b / rho_b) (u*_a - u*_b) . grad W_ab.
 void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std::vector<Vec2>& u,
-                        std::vector<Real>& drho);
+                        std::vector<Real>& drho, const FluidShield* shield = nullptr);
 
 // Pressure acceleration -grad(P)/rho: the paper's symmetric form (Eqs. 11, 24),
 // -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad W_ab, or the difference form
 // -sum_b (m_b/rho_b) (P_b - P_a) grad W_ab / rho_a.
 void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
-                                 Method::PressureGradient form, std::vector<Vec2>& acc);
+                                 Method::PressureGradient form, std::vector<Vec2>& acc,
+                                 const FluidShield* shield = nullptr);
 
 // XSPH transport velocity (paper Eq. 26): u_a + eps sum_b 2 m_b/(rho_a + rho_b)(u_b - u_a) W_ab
 // over fluid and buffer neighbours.
 void computeXsphVelocity(const ParticleSet& ps, const NeighborList& nl, Real eps,
-                         std::vector<Vec2>& out);
+                         std::vector<Vec2>& out, const FluidShield* shield = nullptr);
 
 inline bool isFluidPhase(Kind k) {
   return k == Kind::fluid || k == Kind::inlet_buffer || k == Kind::outlet_buffer;

@@ -131,6 +131,12 @@ struct Method {
   // pressure projection per solid step, the reference the sub-cycling is measured against).
   enum class SolidSubsteps { automatic, off };
   SolidSubsteps solid_substeps = SolidSubsteps::automatic;
+  // Elastic bodies in a fluid: projection passes per fluid step. The projection sees the
+  // solid move under the pressure gradient alone; each pass after the first restarts the
+  // solid's sub-steps with the projection told the velocity the last ones produced. 1: the
+  // paper's single projection. Default 2 (the paper's case at 0.5 mm ran from 0.0525 s to
+  // past 0.06 s before its density drifted; see README).
+  int coupling_passes = 2;
   // wcsph: artificial sound speed c0 (m/s); 0 picks 10 U_ref from the scene's known speeds.
   Real sound_speed = 0;
   Real density_diffusion = 0.1;  // wcsph: delta of delta-SPH (Antuono et al. 2010)

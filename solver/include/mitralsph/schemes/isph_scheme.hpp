@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/linalg/pressure_solver.hpp"
 #include "mitralsph/sim/world.hpp"
 
@@ -40,6 +41,12 @@ class IsphScheme {
   std::unique_ptr<SolidSubstepper> solid_;
   std::vector<Real> body_density_, rest_;
   std::vector<signed char> side_before_, side_after_;
+  bool project(World& w, Real dt, const Vec2& g, bool again, StepReport& report);
+
+  FluidShield shield_;  // fluid pairs across a thin body, this step
+  // Coupling passes: u* before the first, the solid's state at t, its pressure acceleration.
+  std::vector<Vec2> ustar_base_, x_start_, v_end_start_, dp_solid_;
+  std::vector<Stress4> S_start_;
   // Per-step scratch, kept to avoid allocation.
   std::vector<Vec2> visc_, u_star_, u_old_, dp_, u_xsph_, accel_, shift_;
   std::vector<Real> drho_, dirichlet_;

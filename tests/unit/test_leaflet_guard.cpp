@@ -1,0 +1,128 @@
+// The thin body as a wall for the fluid pairs that reach through it (leaflet_guard.hpp): a
+// vertical leaflet two particles thick between two fluid columns, thinner than the kernel's
+// support, so fluid on one side has neighbours on the other.
+#include <gtest/gtest.h>
+
+#include "mitralsph/boundaries/leaflet_guard.hpp"
+#include "mitralsph/kernels/kernel.hpp"
+#include "mitralsph/neighbors/neighbor_list.hpp"
+#include "mitralsph/operators/fluid_operators.hpp"
+#include "mitralsph/particles/particle_set.hpp"
+#include "mitralsph/particles/solid_state.hpp"
+
+namespace mitralsph {
+namespace {
+
+constexpr Real kDx = 1e-3;  // fluid spacing; the leaflet's is kDx / 4
+constexpr Real kH = 1.3 * kDx;
+constexpr Real kRho = 1000;
+
+struct Scene {
+  ParticleSet ps;
+  SolidState solid;
+  NeighborList nl;
+  Index left = -1, right = -1;  // the fluid particles facing each other across the leaflet
+};
+
+// Leaflet along x = 0 from y = 0 to 10 dx (columns of 2 particles at x = -/+ dx/8), moving
+// with velocity u_s; fluid columns at x = -/+ 0.75 dx, -/+ 1.75 dx, at rest.
+Scene buildScene(const Vec2& u_s) {
+  Scene s;
+  ParticleId id = 0;
+  const Real ds = kDx / 4;
+  for (int k = 0; k < 40; ++k)
+    for (Real x : {-ds / 2, ds / 2}) {
+      const Index i =
+          s.ps.add(Kind::elastic, Vec2(x, (k + 0.5) * ds), u_s, kRho * ds * ds, kRho, id++);
+      s.ps.body[i] = 0;
+    }
+  for (int k = 0; k < 10; ++k)
+    for (Real x : {-1.75 * kDx, -0.75 * kDx, 0.75 * kDx, 1.75 * kDx}) {
+      const Index i = s.ps.add(Kind::fluid, Vec2(x, (k + 0.5) * kDx), Vec2::Zero(),
+                               kRho * kDx * kDx, kRho, id++);
+      if (k == 5 && x == -0.75 * kDx) s.left = i;
+      if (k == 5 && x == 0.75 * kDx) s.right = i;
+    }
+  const Index n = s.ps.n_real;
+  s.solid.S.assign(n, Stress4{});
+  s.solid.x0.assign(s.ps.x.begin(), s.ps.x.begin() + n);
+  s.solid.clamped.assign(n, 0);
+  s.solid.v_end.assign(s.ps.v.begin(), s.ps.v.begin() + n);
+  s.solid.column.assign(n, -1);
+  for (Index i = 0; i < n; ++i)
+    if (s.ps.kind[i] == Kind::elastic) s.solid.column[i] = static_cast<int>(s.ps.x[i].y() / ds);
+  const AnyKernel kernel = CubicSpline(kH);
+  CellList cells;
+  buildNeighborList(s.ps.x, n, s.ps.size(), kernel, cells, s.nl);
+  return s;
+}
+
+TEST(FluidShield, MarksExactlyThePairsThatReachThroughTheLeaflet) {
+  Scene s = buildScene(Vec2::Zero());
+  const auto surfaces = buildMidSurfaces(s.ps, s.solid);
+  ASSERT_EQ(surfaces.size(), 1u);
+  FluidShield shield;
+  shieldAcrossSurfaces(s.ps, s.nl, surfaces, 2 * kH, shield);
+  long across = 0, wrong = 0;
+  for (Index i = 0; i < s.ps.n_real; ++i)
+    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+      const Index j = s.nl.j[k];
+      const bool both_fluid = s.ps.kind[i] == Kind::fluid && s.ps.kind[j] == Kind::fluid;
+      const bool opposite = s.ps.x[i].x() * s.ps.x[j].x() < 0;
+      // Pairs reaching around the tip (both above y = 10 dx) do not exist here: every fluid
+      // particle projects onto the surface's interior or its ends at y = 0.125 / 9.875 dx.
+      const bool inside = s.ps.x[i].y() > 0.2 * kDx && s.ps.x[i].y() < 9.8 * kDx &&
+                          s.ps.x[j].y() > 0.2 * kDx && s.ps.x[j].y() < 9.8 * kDx;
+      if (!inside) continue;
+      if (shield.isAcross(k)) ++across;
+      if (shield.isAcross(k) != (both_fluid && opposite)) ++wrong;
+    }
+  EXPECT_GT(across, 0);
+  EXPECT_EQ(wrong, 0) << "pairs marked wrongly: a fluid pair across, or any pair with the solid";
+  // The two particles facing each other 1.5 dx apart are a pair, marked both ways.
+  bool found = false;
+  for (Index k = s.nl.begin(s.left); k < s.nl.end(s.left); ++k)
+    if (s.nl.j[k] == s.right) {
+      found = true;
+      EXPECT_TRUE(shield.isAcross(k));
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(FluidShield, TheFluidSeesTheBodyMovingThroughThePairsAcrossIt) {
+  // The leaflet moves to +x into resting fluid: the fluid ahead (right) is compressed, the
+  // fluid behind (left) expands. Without the shield the pair across carries no velocity
+  // difference (both fluid particles at rest) and the continuity sees less of it.
+  const Vec2 u_s(0.3, 0);
+  Scene s = buildScene(u_s);
+  const auto surfaces = buildMidSurfaces(s.ps, s.solid);
+  FluidShield shield;
+  shieldAcrossSurfaces(s.ps, s.nl, surfaces, 2 * kH, shield);
+  setShieldVelocity(s.ps, s.solid, surfaces, s.ps.v, shield);
+  EXPECT_NEAR(shield.v[s.right].x(), u_s.x(), 1e-12);
+  EXPECT_NEAR(shield.v[s.left].y(), 0, 1e-12);
+  std::vector<Real> plain, shielded;
+  computeDensityRate(s.ps, s.nl, s.ps.v, plain);
+  computeDensityRate(s.ps, s.nl, s.ps.v, shielded, &shield);
+  std::printf("[shield] drho/dt ahead %.4g -> %.4g, behind %.4g -> %.4g kg/m^3/s\n", plain[s.right],
+              shielded[s.right], plain[s.left], shielded[s.left]);
+  EXPECT_GT(plain[s.right], 0);
+  EXPECT_GT(shielded[s.right], 1.2 * plain[s.right]);
+  EXPECT_LT(plain[s.left], 0);
+  EXPECT_LT(shielded[s.left], 1.2 * plain[s.left]);
+  // Pressure: a pair across takes i's own pressure, so a jump across the leaflet exerts no
+  // force on the fluid beyond it (difference form).
+  for (Index i = 0; i < s.ps.n_real; ++i) s.ps.p[i] = s.ps.x[i].x() < 0 ? 100.0 : 0.0;
+  for (Index i = 0; i < s.ps.n_real; ++i)
+    if (s.ps.kind[i] == Kind::elastic) s.ps.p[i] = s.ps.x[i].x() < 0 ? 100.0 : 0.0;
+  std::vector<Vec2> a_plain, a_shielded;
+  computePressureAcceleration(s.ps, s.nl, Method::PressureGradient::difference, a_plain);
+  computePressureAcceleration(s.ps, s.nl, Method::PressureGradient::difference, a_shielded,
+                              &shield);
+  // Without the shield the right particle is pushed away by the left fluid's pressure
+  // through the leaflet; with it only the leaflet's own particles push it.
+  EXPECT_GT(a_plain[s.right].x(), a_shielded[s.right].x());
+}
+
+}  // namespace
+}  // namespace mitralsph

@@ -6,6 +6,7 @@
 
 #include "jobs/page_token.hpp"
 #include "storage/job_store.hpp"
+#include "storage/study_store.hpp"
 
 namespace mitralsph::server::storage {
 namespace {
@@ -125,6 +126,34 @@ TEST_F(JobStoreTest, RunningJobsSurviveARestartAsQueued) {
   EXPECT_EQ(changes.size(), 2u);
   EXPECT_EQ(store_->get("a")->status, JobStatus::queued);
   EXPECT_EQ(store_->get("b")->status, JobStatus::cancelled);
+}
+
+TEST_F(JobStoreTest, KeepsTheSchedulersIdAndShowsActiveJobsWithTheirStudy) {
+  add("a");
+  add("b");
+  EXPECT_EQ(store_->get("a")->scheduler_job_id, "");
+  EXPECT_FALSE(store_->get("a")->scheduler_task);
+  const long version = store_->get("a")->version;
+  store_->setSchedulerId("a", "41", 3);
+  store_->setSchedulerId("b", "40", std::nullopt);
+  const auto a = store_->get("a");
+  EXPECT_EQ(a->scheduler_job_id, "41");
+  EXPECT_EQ(a->scheduler_task, 3);
+  EXPECT_EQ(a->version, version);  // no change a client could see
+  EXPECT_FALSE(store_->get("b")->scheduler_task);
+  // The study table is the study store's; a row in it is what makes "a" a study's job.
+  StudyStore studies(dir_ / "jobs.sqlite3");
+  StudyRecord s;
+  s.id = "s1";
+  s.variants = 1;
+  studies.insert(s, std::nullopt);
+  studies.addJob("s1", {0, "a", nlohmann::json::object(), {}});
+  const auto active = store_->active();
+  ASSERT_EQ(active.size(), 2u);
+  EXPECT_EQ(active[0].job.id, "a");
+  EXPECT_EQ(active[0].study_id, "s1");
+  EXPECT_EQ(active[0].job.scheduler_task, 3);
+  EXPECT_EQ(active[1].study_id, "");
 }
 
 TEST_F(JobStoreTest, RemoveDeletesEverything) {

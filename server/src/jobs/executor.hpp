@@ -29,6 +29,14 @@ struct ActiveJob {
   JobStatus status = JobStatus::queued;
   bool cancel_requested = false;
   long frames = 0;  // frame records so far
+  // The study that created it ("" when none): a scheduler may run a study's jobs together.
+  std::string study_id;
+  // Queued as one of a batch (a study) that is still being created: an executor that submits
+  // a study's jobs together waits for the rest.
+  bool held = false;
+  // The scheduler's id for its current run as last reported (reportSubmitted).
+  std::string scheduler_job_id;
+  std::optional<int> scheduler_task;
 };
 
 struct RunReport {
@@ -61,6 +69,10 @@ class JobLifecycle {
   // The scheduler put a running job back in its queue (node failure, preemption, requeue):
   // running -> queued, without the job being handed out again.
   virtual void reportRequeued(const std::string& id, const std::string& reason) = 0;
+  // The scheduler took the job under this id (task: its index in a job array); kept in the
+  // store, so that a restarted server can ask the scheduler about it by id.
+  virtual void reportSubmitted(const std::string& id, const std::string& scheduler_job_id,
+                               std::optional<int> task) = 0;
 };
 
 class Executor {

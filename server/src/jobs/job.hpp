@@ -55,6 +55,10 @@ struct Job {
   double wall_s = 0;  // run time used by earlier attempts
   long frames = 0;
   long version = 0;  // bumps on every change (the ETag)
+  // Where an external scheduler runs it (not part of the API): the scheduler's job id ("" when
+  // none) and the task index within a job array (nullopt when not an array task).
+  std::string scheduler_job_id;
+  std::optional<int> scheduler_task;
 };
 
 struct JobEvent {

@@ -121,7 +121,7 @@ storage::NewJob JobService::prepare(const json& body) const {
 
 SubmitResult JobService::enqueue(storage::NewJob job,
                                  const std::optional<storage::IdempotencyKey>& idem,
-                                 const std::string& tenant) {
+                                 const std::string& tenant, bool held) {
   if (draining_)
     throw ServiceError(ErrorKind::unavailable,
                        "The server is shutting down and takes no new jobs; retry shortly.");
@@ -130,7 +130,24 @@ SubmitResult JobService::enqueue(storage::NewJob job,
   // Held until the job is stored and charged, so two submissions cannot share one slot.
   std::unique_lock<std::mutex> admitted;
   if (quotas_) admitted = quotas_->admit(tenant, job.particle_steps);
-  auto out = store_.insert(job, idem);
+  // Held before it is stored: an executor's poll between the insert and the hold would see
+  // it alone.
+  const auto unhold = [&] {
+    std::lock_guard lock(held_mutex_);
+    held_.erase(job.id);
+  };
+  if (held) {
+    std::lock_guard lock(held_mutex_);
+    held_.insert(job.id);
+  }
+  storage::InsertOutcome out;
+  try {
+    out = store_.insert(job, idem);
+  } catch (...) {
+    unhold();
+    throw;
+  }
+  if (out.replayed || out.key_mismatch) unhold();
   if (quotas_ && !out.replayed && !out.key_mismatch) quotas_->charge(tenant, job.particle_steps);
   if (out.key_mismatch)
     throw ServiceError(ErrorKind::idempotency_mismatch,
@@ -143,6 +160,14 @@ SubmitResult JobService::enqueue(storage::NewJob job,
     if (executor_) executor_->notifyQueued();
   }
   return {out.job, out.replayed};
+}
+
+void JobService::releaseHeld(const std::vector<std::string>& ids) {
+  {
+    std::lock_guard lock(held_mutex_);
+    for (const auto& id : ids) held_.erase(id);
+  }
+  if (executor_) executor_->notifyQueued();
 }
 
 json JobService::checkScene(const json& scene) const {
@@ -417,15 +442,27 @@ void JobService::reportFinished(const std::string& id, const RunReport& r) {
 
 std::vector<ActiveJob> JobService::activeJobs() {
   std::vector<ActiveJob> out;
-  for (const Job& job : store_.active()) {
+  for (const auto& [job, study_id] : store_.active()) {
     ActiveJob a;
     a.ticket = ticketFor(job);
     a.status = job.status;
     a.cancel_requested = job.cancel_requested;
     a.frames = job.frames;
+    a.study_id = study_id;
+    a.scheduler_job_id = job.scheduler_job_id;
+    a.scheduler_task = job.scheduler_task;
+    {
+      std::lock_guard lock(held_mutex_);
+      a.held = held_.count(job.id) > 0;
+    }
     out.push_back(std::move(a));
   }
   return out;
+}
+
+void JobService::reportSubmitted(const std::string& id, const std::string& scheduler_job_id,
+                                 std::optional<int> task) {
+  store_.setSchedulerId(id, scheduler_job_id, task);
 }
 
 void JobService::reportStarted(const std::string& id) {

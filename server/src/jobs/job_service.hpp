@@ -8,6 +8,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,11 @@ class JobService : public JobLifecycle {
   // Validates and sizes a job request, queuing nothing (a study checks every variant before it
   // queues any); enqueue() then queues what prepare() returned.
   storage::NewJob prepare(const nlohmann::json& body) const;
+  // `held`: the job is one of a batch (a study) still being queued; it is shown to executors
+  // as held (ActiveJob::held) until releaseHeld(), so a scheduler can submit the batch whole.
   SubmitResult enqueue(storage::NewJob job, const std::optional<storage::IdempotencyKey>& key,
-                       const std::string& tenant);
+                       const std::string& tenant, bool held = false);
+  void releaseHeld(const std::vector<std::string>& ids);
   nlohmann::json checkScene(const nlohmann::json& scene) const;
   Job get(const std::string& id, const std::string& tenant);
   JobListPage list(const ListQuery& q);
@@ -97,6 +101,8 @@ class JobService : public JobLifecycle {
   void reportStarted(const std::string& id) override;
   void reportFreshStart(const std::string& id) override;
   void reportRequeued(const std::string& id, const std::string& reason) override;
+  void reportSubmitted(const std::string& id, const std::string& scheduler_job_id,
+                       std::optional<int> task) override;
 
  private:
   Job mustGet(const std::string& id, const std::string& tenant);
@@ -120,6 +126,8 @@ class JobService : public JobLifecycle {
   std::atomic<bool> draining_{false};
   std::mutex live_mutex_;
   std::map<std::string, Live> live_;
+  std::mutex held_mutex_;
+  std::set<std::string> held_;
 };
 
 }  // namespace mitralsph::server::jobs

@@ -91,11 +91,18 @@ StudyCreated StudyService::create(const json& body, const std::optional<std::str
 
   // Every variant passed; the jobs are queued one by one. One refused here (a tenant quota
   // reached part-way, the server starting to shut down) undoes the study: its queued jobs are
-  // cancelled and removed, so a study is created whole or not at all.
+  // cancelled and removed, so a study is created whole or not at all. They are held while
+  // they are queued and released together when this returns or throws (after the undo), so an
+  // executor that runs a study's jobs as one batch (a Slurm job array) never sees part of it.
   std::vector<std::string> queued;
+  struct ReleaseHeld {
+    JobService& jobs;
+    const std::vector<std::string>& ids;
+    ~ReleaseHeld() { jobs.releaseHeld(ids); }
+  } release{jobs_, queued};
   try {
     for (std::size_t i = 0; i < prepared.size(); ++i) {
-      const auto job = jobs_.enqueue(std::move(prepared[i]), std::nullopt, tenant);
+      const auto job = jobs_.enqueue(std::move(prepared[i]), std::nullopt, tenant, true);
       queued.push_back(job.job.id);
       store_.addJob(id, {static_cast<int>(i), job.job.id, request.variants[i].assignment, {}});
     }

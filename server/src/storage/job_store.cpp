@@ -22,7 +22,7 @@ constexpr const char* kJobColumns =
     "seq, id, tenant, status, priority, tags, limits, scene, end_time, particles, memory_bytes, "
     "progress, sim_time, step, steps_per_s, eta_s, created_at, started_at, finished_at, error, "
     "cancel_requested, attempts, wall_s, version, "
-    "(SELECT COUNT(*) FROM frames f WHERE f.job_id = jobs.id)";
+    "(SELECT COUNT(*) FROM frames f WHERE f.job_id = jobs.id), scheduler_job_id, scheduler_task";
 
 Job readJob(const Statement& s) {
   Job j;
@@ -53,6 +53,8 @@ Job readJob(const Statement& s) {
   j.wall_s = s.real(22);
   j.version = static_cast<long>(s.int64(23));
   j.frames = static_cast<long>(s.int64(24));
+  if (!s.isNull(25)) j.scheduler_job_id = s.text(25);
+  if (!s.isNull(26)) j.scheduler_task = static_cast<int>(s.int64(26));
   return j;
 }
 
@@ -335,20 +337,29 @@ void JobStore::clearFrames(const std::string& id) {
   s.run();
 }
 
-std::vector<Job> JobStore::active() {
+std::vector<ActiveRecord> JobStore::active() {
   std::lock_guard lock(mutex_);
-  std::vector<std::string> ids;
+  std::vector<std::pair<std::string, std::string>> ids;
   {
     auto& s = stmt(
-        "SELECT id FROM jobs WHERE status IN ('queued', 'running') "
-        "ORDER BY priority DESC, seq ASC");
+        "SELECT id, (SELECT study_id FROM study_jobs WHERE job_id = jobs.id) FROM jobs "
+        "WHERE status IN ('queued', 'running') ORDER BY priority DESC, seq ASC");
     Used u{s};
-    while (s.step()) ids.push_back(s.text(0));
+    while (s.step()) ids.emplace_back(s.text(0), s.isNull(1) ? std::string() : s.text(1));
   }
-  std::vector<Job> out;
-  for (const auto& id : ids)
-    if (auto job = getLocked(id)) out.push_back(std::move(*job));
+  std::vector<ActiveRecord> out;
+  for (const auto& [id, study] : ids)
+    if (auto job = getLocked(id)) out.push_back({std::move(*job), study});
   return out;
+}
+
+void JobStore::setSchedulerId(const std::string& id, const std::string& scheduler_job_id,
+                              std::optional<int> task) {
+  std::lock_guard lock(mutex_);
+  auto& s = stmt("UPDATE jobs SET scheduler_job_id = ?2, scheduler_task = ?3 WHERE id = ?1");
+  Used u{s};
+  s.bind(1, id).bind(2, scheduler_job_id).bind(3, task);
+  s.run();
 }
 
 std::vector<Change> JobStore::requeueInterrupted() {

@@ -55,6 +55,12 @@ struct JobPage {
   std::optional<long> next_before_seq;  // set when there are more
 };
 
+// A job the store shows queued or running, with the study that created it ("" when none).
+struct ActiveRecord {
+  jobs::Job job;
+  std::string study_id;
+};
+
 struct QueueCounts {
   long queued = 0;
   long running = 0;
@@ -81,7 +87,11 @@ class JobStore {
   void clearFrames(const std::string& id);
   // Every job queued or running, highest priority first, then earliest submission (for an
   // executor whose scheduler keeps the queue).
-  std::vector<jobs::Job> active();
+  std::vector<ActiveRecord> active();
+  // Records the scheduler's id for the job's current run (task: its index in a job array).
+  // Not a status change: no event, no new version.
+  void setSchedulerId(const std::string& id, const std::string& scheduler_job_id,
+                      std::optional<int> task);
   // At start: every job left running by a crash goes back to the queue.
   std::vector<Change> requeueInterrupted();
   bool remove(const std::string& id);

@@ -8,7 +8,7 @@ namespace mitralsph::server::storage {
 namespace {
 
 // Append only: a released migration is never edited.
-constexpr std::array<std::string_view, 3> kMigrations = {
+constexpr std::array<std::string_view, 4> kMigrations = {
     R"sql(
 CREATE TABLE jobs (
   seq INTEGER PRIMARY KEY AUTOINCREMENT,
@@ -117,6 +117,13 @@ CREATE TABLE study_keys (
   created_at TEXT NOT NULL,
   PRIMARY KEY (tenant, key)
 );
+)sql",
+    // The id an external scheduler (Slurm) gave the job's current run: its job id and, for a
+    // task of a job array, the task's index. A restarted server asks the scheduler about the
+    // run by it once the scheduler's queue no longer lists it.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN scheduler_job_id TEXT;
+ALTER TABLE jobs ADD COLUMN scheduler_task INTEGER;
 )sql",
 };
 

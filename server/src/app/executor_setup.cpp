@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "jobs/local_executor.hpp"
+#include "jobs/slurm_array.hpp"
 #include "jobs/slurm_command.hpp"
 #include "jobs/slurm_executor.hpp"
 
@@ -83,6 +84,22 @@ std::unique_ptr<jobs::Executor> makeExecutor(const Options& o, std::string& erro
     }
     out.close();
     ::chmod(s.script.c_str(), 0755);
+  }
+  // A study's job array: each task runs this with the array's list (jobs/slurm_array.hpp).
+  s.arrays_dir = fs::absolute(o.data / "slurm-arrays");
+  s.array_task_script = fs::absolute(o.data / "slurm-array-task.sh");
+  {
+    std::error_code ec;
+    fs::create_directories(s.arrays_dir, ec);
+    std::ofstream out(s.array_task_script, std::ios::trunc);
+    out << jobs::kArrayTaskScript;
+    if (ec || !out.flush()) {
+      error = "cannot write the array task script " + s.array_task_script.string() + " or " +
+              s.arrays_dir.string();
+      return nullptr;
+    }
+    out.close();
+    ::chmod(s.array_task_script.c_str(), 0755);
   }
   for (const std::string& cmd : {s.sbatch, s.squeue, s.scancel}) {
     const auto r = jobs::runCommand({cmd, "--version"}, std::chrono::seconds(10));

@@ -44,7 +44,8 @@ constexpr const char* kUsage = R"(usage: mitralsph-server [options]
   --slurm-partition NAME      sbatch --partition (default: the cluster's default)
   --slurm-account NAME        sbatch --account
   --slurm-extra "OPTS"        more sbatch options, split on spaces (no shell quoting)
-  --slurm-max-running N       this server's jobs in Slurm at once (default 0: no cap)
+  --slurm-max-running N       this server's jobs Slurm may run at once (default 0: no cap);
+                              a study's jobs go in as one job array with --array=0-M%N
   --slurm-poll-s S            squeue and run logs this often (default 2)
   --slurm-script FILE         batch script that runs its arguments (default: one written
                               into the data folder; see deploy/slurm/mitralsph-job.sh)

@@ -37,7 +37,7 @@ struct Options {
   double quota_particle_steps_per_day = 0;  // 0: none
   // --executor slurm (deploy/README.md)
   std::string slurm_partition, slurm_account, slurm_extra;
-  int slurm_max_running = 0;  // 0: no cap
+  int slurm_max_running = 0;  // 0: no cap; also a study array's task limit (%K)
   double slurm_poll_s = 2;
   std::filesystem::path slurm_script;  // empty: one written into the data folder
   std::filesystem::path solver_bin;    // empty: `mitralsph` beside this server

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "jobs/run_problems.hpp"
+#include "jobs/slurm_array.hpp"
 #include "jobs/slurm_command.hpp"
 
 namespace mitralsph::server::jobs {
@@ -49,38 +50,31 @@ std::string runLogPathOf(const JobTicket& t) {
   return (t.folder / "events.ndjson").string();
 }
 
-}  // namespace
-
-std::vector<std::string> sbatchCommand(const SlurmSettings& s, const JobTicket& t,
-                                       const fs::path& scene, const fs::path& run_log,
-                                       const fs::path& frames) {
-  const int cpus = s.cpus_per_task < 1 ? 1 : s.cpus_per_task;
-  std::vector<std::string> a = {s.sbatch,
-                                "--parsable",
-                                "--job-name=" + slurmJobName(t.id),
-                                "--chdir=" + t.folder.string(),
-                                "--output=" + (t.folder / "slurm-%j.out").string(),
-                                "--open-mode=append",
-                                "--requeue",
-                                "--nodes=1",
-                                "--ntasks=1",
-                                "--cpus-per-task=" + std::to_string(cpus)};
-  if (!s.partition.empty()) a.push_back("--partition=" + s.partition);
-  if (!s.account.empty()) a.push_back("--account=" + s.account);
-  if (t.limits.wall_time_s > 0) {
-    const double left_s = std::max(1.0, t.limits.wall_time_s - t.wall_s_used);
-    a.push_back("--time=" + std::to_string(static_cast<long>(std::ceil(left_s / 60.0))));
-  }
-  for (const auto& e : s.extra) a.push_back(e);
-  for (const std::string& arg :
-       {s.script.string(), s.solver.string(), std::string("run"), scene.string(), std::string("-o"),
-        t.result.string(), std::string("--checkpoint"), t.checkpoint.string(),
-        std::string("--checkpoint-interval-s"), std::to_string(s.checkpoint_interval_s),
-        std::string("--resume-if-checkpoint"), std::string("--events"), run_log.string(),
-        std::string("--frames"), frames.string(), std::string("--threads"), std::to_string(cpus)})
-    a.push_back(arg);
-  return a;
+RunReport failedReport(nlohmann::json problem) {
+  RunReport r;
+  r.end = RunReport::End::failed;
+  r.error = std::move(problem);
+  return r;
 }
+
+// Slurm refused the submission itself (account, partition, limits): it would refuse it again.
+bool refusedBySlurm(const CommandResult& r) {
+  return r.exit_code > 0 && r.err.find("Batch job submission failed") != std::string::npos;
+}
+
+// The Slurm job id in `sbatch --parsable` output ("123" or "123;cluster").
+std::string parsableId(const std::string& out) {
+  return out.substr(0, out.find_first_of(";\n"));
+}
+
+// Jobs of one study with the same sbatch options (the time left) go into one array.
+std::string arrayGroupKey(const ActiveJob& j) {
+  const auto& t = j.ticket;
+  const double left = t.limits.wall_time_s > 0 ? t.limits.wall_time_s - t.wall_s_used : 0;
+  return j.study_id + "|" + std::to_string(static_cast<long>(std::ceil(left / 60.0)));
+}
+
+}  // namespace
 
 SlurmExecutor::SlurmExecutor(SlurmSettings settings) : settings_(std::move(settings)) {}
 
@@ -156,40 +150,172 @@ std::optional<SlurmJobState> SlurmExecutor::askSacct(const std::string& job_id) 
   return std::nullopt;
 }
 
+std::optional<SlurmJobState> SlurmExecutor::askSacctTask(const std::string& slurm_id,
+                                                         const std::string& job_id) {
+  // Accounting only: job completion records (sacct --completion) name a task by its raw job
+  // id, which says nothing of its index. Without a record the run's own end record decides.
+  const auto r = runCommand({settings_.sacct, "--noheader", "--parsable2", "--allocations",
+                             "--starttime=2000-01-01", "--jobs=" + slurm_id,
+                             "--format=JobID,JobName,State,ExitCode,Reason"});
+  if (!r.ok()) return std::nullopt;
+  return sacctLineOf(r.out, slurm_id, job_id);
+}
+
+void SlurmExecutor::learnArrays(const std::set<std::string>& tokens) {
+  for (const auto& token : tokens) {
+    if (arrays_.count(token)) continue;
+    // Another server of the same Slurm user has its lists in its own data folder.
+    const auto folders = readArrayList(arrayListPath(settings_, token));
+    if (folders.empty()) continue;
+    // The job's folder is jobs/<job id> (storage/job_files.hpp).
+    std::vector<std::string> ids;
+    for (const auto& f : folders) ids.push_back(f.filename().string());
+    arrays_[token] = std::move(ids);
+  }
+}
+
+void SlurmExecutor::forgetArrays(const std::set<std::string>& tokens_in_slurm) {
+  std::set<std::string> referenced = tokens_in_slurm;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, t] : tracked_)
+      if (!t.array_token.empty()) referenced.insert(t.array_token);
+  }
+  for (auto it = arrays_.begin(); it != arrays_.end();) {
+    if (referenced.count(it->first)) {
+      ++it;
+      continue;
+    }
+    std::error_code ec;
+    fs::remove(arrayListPath(settings_, it->first), ec);
+    array_limits_.erase(it->first);
+    it = arrays_.erase(it);
+  }
+}
+
+int SlurmExecutor::slotsInUse() const {
+  int singles = 0;
+  std::map<std::string, int> tasks_left;
+  for (const auto& [id, t] : tracked_) {
+    if (isTerminal(t.phase)) continue;
+    if (t.array_token.empty())
+      ++singles;
+    else
+      ++tasks_left[t.array_token];
+  }
+  int slots = singles;
+  for (const auto& [token, n] : tasks_left) {
+    const auto it = array_limits_.find(token);
+    // An array adopted after a restart: its limit was at most the cap.
+    const int limit = it != array_limits_.end() && it->second > 0 ? it->second
+                      : settings_.max_running > 0                 ? settings_.max_running
+                                                                  : n;
+    slots += std::min(n, limit);
+  }
+  return slots;
+}
+
+int SlurmExecutor::submitArray(const std::vector<ActiveJob>& jobs, int limit) {
+  std::vector<const ActiveJob*> members;
+  for (const ActiveJob& job : jobs) {
+    const JobTicket& t = job.ticket;
+    const fs::path scene = t.folder / "scene.json";
+    try {
+      writeScene(scene, t.scene);
+      writeRunArgs(t.folder,
+                   solverCommand(settings_, t, scene, runLogPathOf(t), t.folder / "frames"));
+      members.push_back(&job);
+    } catch (const std::exception& e) {
+      lifecycle_->reportFinished(t.id, failedReport(storageProblem(e.what())));
+    }
+  }
+  if (members.empty()) return 0;
+  const int n = static_cast<int>(members.size());
+  if (limit >= n) limit = settings_.max_running > 0 ? n : 0;
+  const std::string token = newArrayToken();
+  const fs::path list = arrayListPath(settings_, token);
+  try {
+    std::vector<fs::path> folders;
+    for (const ActiveJob* j : members) folders.push_back(j->ticket.folder);
+    writeArrayList(list, folders);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "slurm: cannot write the array list %s yet: %s\n", list.c_str(), e.what());
+    return 0;
+  }
+  const JobTicket& first = members.front()->ticket;
+  const auto r =
+      runCommand(sbatchArrayCommand(settings_, first.limits, first.wall_s_used, token, n, limit));
+  if (!r.ok()) {
+    std::error_code ec;
+    fs::remove(list, ec);
+    const std::string why = r.describe("sbatch");
+    if (refusedBySlurm(r)) {
+      for (const ActiveJob* j : members)
+        lifecycle_->reportFinished(
+            j->ticket.id, failedReport(problemObject("slurm-submit-refused",
+                                                     "The cluster refused the job", 500, why)));
+    } else {
+      std::fprintf(stderr, "slurm: cannot submit the array of study %s yet: %s\n",
+                   members.front()->study_id.c_str(), why.c_str());
+    }
+    return 0;
+  }
+  const std::string array_id = parsableId(r.out);
+  std::vector<std::string> ids;
+  for (int i = 0; i < n; ++i) {
+    const ActiveJob& job = *members[static_cast<std::size_t>(i)];
+    ids.push_back(job.ticket.id);
+    Tracked tr;
+    tr.slurm_id = array_id + "_" + std::to_string(i);
+    tr.array_token = token;
+    tr.log.emplace(runLogPathOf(job.ticket));
+    tr.known_frames = job.frames;
+    {
+      std::lock_guard lock(mutex_);
+      tracked_[job.ticket.id] = std::move(tr);
+    }
+    lifecycle_->reportSubmitted(job.ticket.id, array_id, i);
+  }
+  arrays_[token] = std::move(ids);
+  array_limits_[token] = limit;
+  std::fprintf(stderr, "slurm: study %s is Slurm job array %s (%d tasks, %s at once)\n",
+               members.front()->study_id.c_str(), array_id.c_str(), n,
+               limit > 0 ? std::to_string(limit).c_str() : "all");
+  return limit > 0 ? limit : n;
+}
+
 bool SlurmExecutor::submit(const ActiveJob& job) {
   const JobTicket& t = job.ticket;
   const fs::path scene = t.folder / "scene.json";
   try {
     writeScene(scene, t.scene);
   } catch (const std::exception& e) {
-    RunReport r;
-    r.end = RunReport::End::failed;
-    r.error = storageProblem(e.what());
-    lifecycle_->reportFinished(t.id, r);
+    lifecycle_->reportFinished(t.id, failedReport(storageProblem(e.what())));
     return false;
   }
   const auto argv = sbatchCommand(settings_, t, scene, runLogPathOf(t), t.folder / "frames");
   const auto r = runCommand(argv);
   if (!r.ok()) {
     const std::string why = r.describe("sbatch");
-    // Slurm refused this job (account, partition, limits): it would be refused again.
-    if (r.exit_code > 0 && r.err.find("Batch job submission failed") != std::string::npos) {
-      RunReport rep;
-      rep.end = RunReport::End::failed;
-      rep.error = problemObject("slurm-submit-refused", "The cluster refused the job", 500, why);
-      lifecycle_->reportFinished(t.id, rep);
+    if (refusedBySlurm(r)) {
+      lifecycle_->reportFinished(
+          t.id, failedReport(problemObject("slurm-submit-refused", "The cluster refused the job",
+                                           500, why)));
     } else {
       std::fprintf(stderr, "slurm: cannot submit job %s yet: %s\n", t.id.c_str(), why.c_str());
     }
     return false;
   }
-  std::string slurm_id = r.out.substr(0, r.out.find_first_of(";\n"));
+  const std::string slurm_id = parsableId(r.out);
   Tracked tr;
   tr.slurm_id = slurm_id;
   tr.log.emplace(runLogPathOf(t));
   tr.known_frames = job.frames;
-  std::lock_guard lock(mutex_);
-  tracked_[t.id] = std::move(tr);
+  {
+    std::lock_guard lock(mutex_);
+    tracked_[t.id] = std::move(tr);
+  }
+  lifecycle_->reportSubmitted(t.id, slurm_id, std::nullopt);
   return true;
 }
 
@@ -246,23 +372,27 @@ void SlurmExecutor::finish(const ActiveJob& job, Tracked& t, const SlurmJobState
 
 void SlurmExecutor::pollOnce() {
   const auto active = lifecycle_->activeJobs();
-  const auto q =
-      runCommand({settings_.squeue, "--noheader", "--me", "--states=all", "--format=%i|%j|%T|%r"});
+  // --array: one line per array task, pending ones included ("123_4", not "123_[4-7%2]").
+  const auto q = runCommand(
+      {settings_.squeue, "--noheader", "--me", "--array", "--states=all", "--format=%i|%j|%T|%r"});
   if (!q.ok()) {
     std::fprintf(stderr, "slurm: %s\n", q.describe("squeue").c_str());
     return;  // nothing is decided on what cannot be seen
   }
+  const std::set<std::string> tokens = arrayTokensIn(q.out);
+  learnArrays(tokens);
   std::map<std::string, SlurmJobState> states;
-  for (auto& s : parseSqueue(q.out)) states[s.job_id] = s;
+  for (auto& s : parseSqueue(q.out, arrays_)) states[s.job_id] = s;
   const bool adopting = first_poll_;
   first_poll_ = false;
 
   int in_slurm = 0;
   {
     std::lock_guard lock(mutex_);
-    for (const auto& [id, t] : tracked_)
-      if (!isTerminal(t.phase)) ++in_slurm;
+    in_slurm = slotsInUse();
   }
+  // Queued jobs of a study that Slurm does not hold yet, to go in as one array each.
+  std::map<std::string, std::vector<ActiveJob>> study_groups;
   std::set<std::string> active_ids;
   const auto now = Clock::now();
   for (ActiveJob job : active) {
@@ -274,11 +404,16 @@ void SlurmExecutor::pollOnce() {
     std::unique_lock lock(mutex_);
     auto it = tracked_.find(id);
     if (it == tracked_.end()) {
-      if (!st && job.status == JobStatus::running) st = askSacct(id);
+      if (!st && job.status == JobStatus::running)
+        st =
+            job.scheduler_task
+                ? askSacctTask(job.scheduler_job_id + "_" + std::to_string(*job.scheduler_task), id)
+                : askSacct(id);
       if (st) {
         // Submitted by an earlier server (or just before it stopped): adopt it.
         Tracked t;
         t.slurm_id = st->slurm_id;
+        t.array_token = st->array_token;
         t.log.emplace(runLogPathOf(job.ticket));
         t.catching_up = true;
         t.known_frames = job.frames;
@@ -289,6 +424,11 @@ void SlurmExecutor::pollOnce() {
           std::fprintf(stderr, "slurm: job %s is Slurm job %s (%s)\n", id.c_str(),
                        st->slurm_id.c_str(), st->state.c_str());
       } else if (job.status == JobStatus::queued) {
+        if (job.held) continue;  // its study is still being created
+        if (!job.study_id.empty()) {
+          study_groups[arrayGroupKey(job)].push_back(std::move(job));
+          continue;
+        }
         if (settings_.max_running > 0 && in_slurm >= settings_.max_running) continue;
         lock.unlock();
         if (submit(job)) ++in_slurm;
@@ -306,7 +446,7 @@ void SlurmExecutor::pollOnce() {
       // squeue lists a job until a while after its end; one missing at once is a glitch.
       if (!t.missing_since) t.missing_since = now;
       if (now - *t.missing_since < kSettle) continue;
-      st = askSacct(id);
+      st = t.array_token.empty() ? askSacct(id) : askSacctTask(t.slurm_id, id);
     } else {
       t.missing_since.reset();
     }
@@ -356,6 +496,20 @@ void SlurmExecutor::pollOnce() {
     t.phase = st->phase;
   }
 
+  // One array per study (and time limit), taking the slots the cap leaves free; a study with
+  // one job left to submit goes in as a single job.
+  for (auto& [key, group] : study_groups) {
+    const int cap = settings_.max_running;
+    const int free = cap > 0 ? cap - in_slurm : kMaxArrayTasks;
+    if (free <= 0) continue;
+    if (group.size() == 1) {
+      if (submit(group.front())) ++in_slurm;
+      continue;
+    }
+    if (group.size() > static_cast<std::size_t>(kMaxArrayTasks)) group.resize(kMaxArrayTasks);
+    in_slurm += submitArray(group, cap > 0 ? free : 0);
+  }
+
   // Jobs that ended in the store meanwhile (cancelled while Slurm held them): make sure Slurm
   // lets them go, then forget them.
   std::vector<std::string> to_cancel;
@@ -379,6 +533,7 @@ void SlurmExecutor::pollOnce() {
     }
   }
   for (const auto& slurm_id : to_cancel) runCommand({settings_.scancel, slurm_id});
+  forgetArrays(tokens);
 }
 
 }  // namespace mitralsph::server::jobs

@@ -11,6 +11,11 @@
 // `scontrol requeue` continues the run instead of restarting it. A restart of the server
 // finds its Slurm jobs again by their names (mitralsph-<job id>), so nothing is submitted
 // twice and jobs that ended while it was down get their end.
+//
+// The jobs of a study go to Slurm together, as one job array (slurm_array.hpp) whose tasks are
+// tracked, cancelled and requeued one by one like single jobs. --slurm-max-running K caps the
+// jobs Slurm may run at once: a single job counts while Slurm holds it, an array counts as its
+// task limit (at most the slots free when it was submitted, so the sum never passes K).
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
@@ -24,30 +29,10 @@
 
 #include "jobs/executor.hpp"
 #include "jobs/slurm_run_log.hpp"
+#include "jobs/slurm_sbatch.hpp"
 #include "jobs/slurm_state.hpp"
 
 namespace mitralsph::server::jobs {
-
-struct SlurmSettings {
-  std::string partition;           // --partition (empty: the cluster's default)
-  std::string account;             // --account
-  std::vector<std::string> extra;  // more sbatch options, one argument each
-  int max_running = 0;             // jobs of this server in Slurm at once (0: no cap)
-  int cpus_per_task = 1;           // --cpus-per-task, also the solver's threads
-  double checkpoint_interval_s = 60;
-  double poll_s = 2;             // squeue and the event logs this often
-  std::filesystem::path solver;  // the mitralsph binary, as the nodes see it
-  std::filesystem::path script;  // the batch script: runs its arguments
-  std::string squeue = "squeue", sbatch = "sbatch", sacct = "sacct", scancel = "scancel";
-};
-
-// The sbatch argv for one job (no shell ever parses it): options from the settings, then the
-// script and the solver command. Job ids are hex and paths are the server's, so no scene
-// field reaches it.
-std::vector<std::string> sbatchCommand(const SlurmSettings& s, const JobTicket& t,
-                                       const std::filesystem::path& scene,
-                                       const std::filesystem::path& run_log,
-                                       const std::filesystem::path& frames);
 
 class SlurmExecutor : public Executor {
  public:
@@ -61,7 +46,8 @@ class SlurmExecutor : public Executor {
 
  private:
   struct Tracked {
-    std::string slurm_id;
+    std::string slurm_id;     // "123", or "123_4" for task 4 of array 123
+    std::string array_token;  // its array's, for an array task
     std::optional<RunLogTail> log;
     std::optional<nlohmann::json> run_end;  // the current attempt's end record
     SlurmPhase phase = SlurmPhase::pending;
@@ -78,7 +64,15 @@ class SlurmExecutor : public Executor {
   void readLog(ActiveJob& job, Tracked& t);
   void finish(const ActiveJob& job, Tracked& t, const SlurmJobState& s);
   bool submit(const ActiveJob& job);
+  // Submits the jobs (one study's, same limits) as one array; returns the slots it takes.
+  int submitArray(const std::vector<ActiveJob>& jobs, int limit);
   std::optional<SlurmJobState> askSacct(const std::string& job_id);
+  std::optional<SlurmJobState> askSacctTask(const std::string& slurm_id, const std::string& job_id);
+  // Loads the list of each array token that squeue names and this server wrote.
+  void learnArrays(const std::set<std::string>& tokens);
+  // Removes the lists of arrays that neither Slurm nor a tracked job refers to any more.
+  void forgetArrays(const std::set<std::string>& tokens_in_slurm);
+  int slotsInUse() const;  // with mutex_ held
 
   SlurmSettings settings_;
   JobLifecycle* lifecycle_ = nullptr;
@@ -87,6 +81,8 @@ class SlurmExecutor : public Executor {
   bool work_hint_ = false;
   bool first_poll_ = true;
   std::map<std::string, Tracked> tracked_;
+  ArrayTasks arrays_;                        // token -> job id per task (poll thread only)
+  std::map<std::string, int> array_limits_;  // token -> its task limit, where known
   std::jthread thread_;
 };
 

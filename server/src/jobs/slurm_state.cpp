@@ -67,6 +67,25 @@ std::vector<SlurmJobState> parseLines(const std::string& text, Row row) {
   return latestPerJob(std::move(all));
 }
 
+std::optional<std::string> hexAfter(std::string_view name, std::string_view prefix) {
+  if (name.substr(0, prefix.size()) != prefix) return std::nullopt;
+  const std::string_view id = name.substr(prefix.size());
+  if (id.empty() || id.size() > 64) return std::nullopt;
+  for (char c : id)
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return std::nullopt;
+  return std::string(id);
+}
+
+// The task index of "123_4"; nullopt for "123" and for a pending range ("123_[5-7%2]").
+std::optional<int> arrayTaskOf(const std::string& slurm_id) {
+  const auto us = slurm_id.find('_');
+  if (us == std::string::npos || us + 1 >= slurm_id.size()) return std::nullopt;
+  const std::string task = slurm_id.substr(us + 1);
+  if (task.size() > 9 || task.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  return std::stoi(task);
+}
+
 }  // namespace
 
 std::string slurmJobName(const std::string& job_id) {
@@ -74,12 +93,15 @@ std::string slurmJobName(const std::string& job_id) {
 }
 
 std::optional<std::string> jobIdFromSlurmName(std::string_view name) {
-  if (name.substr(0, kSlurmNamePrefix.size()) != kSlurmNamePrefix) return std::nullopt;
-  const std::string_view id = name.substr(kSlurmNamePrefix.size());
-  if (id.empty() || id.size() > 64) return std::nullopt;
-  for (char c : id)
-    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return std::nullopt;
-  return std::string(id);
+  return hexAfter(name, kSlurmNamePrefix);
+}
+
+std::string slurmArrayName(const std::string& token) {
+  return std::string(kSlurmArrayPrefix) + token;
+}
+
+std::optional<std::string> arrayTokenFromSlurmName(std::string_view name) {
+  return hexAfter(name, kSlurmArrayPrefix);
 }
 
 SlurmPhase phaseOf(std::string_view state) {
@@ -106,19 +128,63 @@ bool isTerminal(SlurmPhase p) {
   return p == SlurmPhase::completed || p == SlurmPhase::cancelled || p == SlurmPhase::failed;
 }
 
-std::vector<SlurmJobState> parseSqueue(const std::string& text) {
-  return parseLines(text, [](const std::vector<std::string>& c) -> std::optional<SlurmJobState> {
+std::vector<SlurmJobState> parseSqueue(const std::string& text, const ArrayTasks& arrays) {
+  return parseLines(text, [&](const std::vector<std::string>& c) -> std::optional<SlurmJobState> {
     if (c.size() < 3) return std::nullopt;
-    auto id = jobIdFromSlurmName(trim(c[1]));
-    if (!id) return std::nullopt;
     SlurmJobState s;
     s.slurm_id = trim(c[0]);
-    s.job_id = *id;
+    const std::string name = trim(c[1]);
+    if (auto id = jobIdFromSlurmName(name)) {
+      s.job_id = *id;
+    } else if (auto token = arrayTokenFromSlurmName(name)) {
+      const auto list = arrays.find(*token);
+      const auto task = arrayTaskOf(s.slurm_id);
+      if (list == arrays.end() || !task || *task >= static_cast<int>(list->second.size()))
+        return std::nullopt;
+      s.job_id = list->second[static_cast<std::size_t>(*task)];
+      if (s.job_id.empty()) return std::nullopt;
+      s.array_token = *token;
+    } else {
+      return std::nullopt;
+    }
     s.state = normaliseState(c[2]);
     s.reason = c.size() > 3 ? trim(c[3]) : "";
     s.phase = phaseOf(s.state);
     return s;
   });
+}
+
+std::set<std::string> arrayTokensIn(const std::string& text) {
+  std::set<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto cells = splitBar(line);
+    if (cells.size() < 2) continue;
+    if (auto token = arrayTokenFromSlurmName(trim(cells[1]))) out.insert(*token);
+  }
+  return out;
+}
+
+std::optional<SlurmJobState> sacctLineOf(const std::string& text, const std::string& slurm_id,
+                                         const std::string& job_id) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto c = splitBar(line);
+    if (c.size() < 4 || trim(c[0]) != slurm_id) continue;
+    const std::string name = trim(c[1]);
+    if (!jobIdFromSlurmName(name) && !arrayTokenFromSlurmName(name)) continue;
+    SlurmJobState s;
+    s.slurm_id = slurm_id;
+    s.job_id = job_id;
+    s.state = normaliseState(c[2]);
+    s.exit_code = trim(c[3]);
+    s.reason = c.size() > 4 ? trim(c[4]) : "";
+    s.phase = phaseOf(s.state);
+    return s;
+  }
+  return std::nullopt;
 }
 
 std::vector<SlurmJobState> parseSacct(const std::string& text) {

@@ -231,3 +231,188 @@ def test_a_restarted_server_picks_up_running_and_finished_slurm_jobs(cluster, tm
     finally:
         client.close()
         second.stop()
+
+
+# -- studies: one Slurm job array per study -----------------------------------------------------
+
+def array_tasks(cluster, active_only=False):
+    """{array token: [(array job id, task index, state)]} of the study arrays in squeue."""
+    argv = ["squeue", "-h", "--me", "--array", "-o", "%F|%K|%j|%T"]
+    if not active_only:
+        argv.append("--states=all")
+    out = {}
+    for line in cluster.run(*argv).stdout.split():
+        array_id, task, name, state = line.split("|")
+        if name.startswith("mitralsph-array-"):
+            out.setdefault(name[len("mitralsph-array-"):], []).append((array_id, task, state))
+    return out
+
+
+def task_states(cluster, array_id):
+    """{"<array job id>_<task>": state} of one array's tasks in squeue."""
+    out = cluster.run("squeue", "-h", "--me", "--array", "--states=all", f"--jobs={array_id}",
+                      "-o", "%i|%T").stdout
+    return dict(line.split("|") for line in out.split())
+
+
+def task_outputs(server, job_id):
+    """The task outputs in a job's folder: slurm-<array job id>_<task>.out, written by the task
+    script from Slurm's own SLURM_ARRAY_* variables after it changed into the job's folder."""
+    folder = server.data_dir / "jobs" / job_id
+    return sorted(p.name[len("slurm-"):-len(".out")].split("_") for p in folder.glob("slurm-*_*.out"))
+
+
+def create_study(client, variants):
+    r = client.post("/v1/studies", {"base": fluid_scene(0.6, 0.1), "variants": variants})
+    assert r.status == 201, r
+    return r.json()
+
+
+def test_a_study_of_four_jobs_is_one_array_with_at_most_two_running(cluster, server, client):
+    before = set(array_tasks(cluster))
+    t0 = time.monotonic()
+    study = create_study(client, [{"/fluid/viscosity": v} for v in (0.001, 0.0015, 0.002, 0.003)])
+    ids = [j["id"] for j in study["jobs"]]
+    most_slurm, most_api, samples, tokens = 0, 0, 0, set()
+    deadline = time.monotonic() + 100
+    while time.monotonic() < deadline:
+        arrays = {k: v for k, v in array_tasks(cluster).items() if k not in before}
+        tokens |= set(arrays)
+        running = [t for tasks in arrays.values() for t in tasks if t[2] == "RUNNING"]
+        most_slurm = max(most_slurm, len(running))
+        api = [client.get(f"/v1/jobs/{i}").json()["status"] for i in ids]
+        most_api = max(most_api, api.count("running"))
+        samples += 1
+        if all(s in FINAL for s in api):
+            break
+        time.sleep(0.2)
+    took = time.monotonic() - t0
+    final = [client.get(f"/v1/jobs/{i}").json()["status"] for i in ids]
+    print(f"study of 4 in {took:.1f} s, {samples} samples: most tasks RUNNING in squeue "
+          f"{most_slurm}, most jobs running in the API {most_api}")
+    assert final == ["succeeded"] * 4, (final, server.stderr()[-2000:])
+    # One array: one new array name in squeue, its 4 tasks under one array job id.
+    assert len(tokens) == 1, tokens
+    tasks = array_tasks(cluster)[tokens.pop()]
+    assert sorted(t[1] for t in tasks) == ["0", "1", "2", "3"], tasks
+    assert len({t[0] for t in tasks}) == 1, tasks
+    assert {t[2] for t in tasks} == {"COMPLETED"}, tasks
+    # Each job ran as a task of that array, in its own folder.
+    outputs = [task_outputs(server, i) for i in ids]
+    assert all(len(o) == 1 for o in outputs), outputs
+    assert {o[0][0] for o in outputs} == {tasks[0][0]}
+    assert sorted(o[0][1] for o in outputs) == ["0", "1", "2", "3"], outputs
+    assert "is Slurm job array" in server.stderr()
+    assert most_slurm <= 2 and most_api <= 2
+    assert most_slurm == 2, "the tasks ran one at a time: the array's limit is not what held them"
+
+
+def test_a_cancelled_task_leaves_the_rest_of_its_study_to_finish(cluster, server, client):
+    # Task 0 runs long and is cancelled while task 1 runs beside it; task 2 waits for a slot.
+    study = create_study(client, [{"/time/end": 20.0}, {"/time/end": 1.5}, {"/time/end": 0.6}])
+    long_job, beside, waiting = [j["id"] for j in study["jobs"]]
+    wait_until(lambda: all(client.get(f"/v1/jobs/{i}").json()["step"] > 0
+                           for i in (long_job, beside)), 60, what="two tasks stepping")
+    assert client.get(f"/v1/jobs/{waiting}").json()["status"] == "queued"
+    r = client.post(f"/v1/jobs/{long_job}/cancel")
+    assert r.status in (200, 202), r
+    assert client.wait_for(long_job, timeout=60)["status"] == "cancelled"
+    # Slurm cancelled that task only.
+    (array_id, task), = task_outputs(server, long_job)
+    state = task_states(cluster, array_id)
+    assert state[f"{array_id}_{task}"] == "CANCELLED", state
+    assert state[f"{array_id}_1"] in ("RUNNING", "COMPLETED"), state
+    for job_id in (beside, waiting):
+        done = client.wait_for(job_id, timeout=90)
+        assert done["status"] == "succeeded", (done, server.stderr()[-2000:])
+    assert [o[0] for o in task_outputs(server, waiting)] == [array_id]
+
+
+def test_cancelling_a_study_cancels_its_remaining_tasks(cluster, server, client):
+    study = create_study(client, [{"/time/end": 20.0 + k} for k in range(4)])
+    ids = [j["id"] for j in study["jobs"]]
+    wait_until(lambda: [client.get(f"/v1/jobs/{i}").json()["status"] for i in ids].count(
+        "running") == 2, 60, what="two tasks running")
+    r = client.post(f"/v1/studies/{study['id']}/cancel")
+    assert r.status in (200, 202), r
+    done = [client.wait_for(i, timeout=60) for i in ids]
+    assert [d["status"] for d in done] == ["cancelled"] * 4, done
+    assert sorted(d["attempts"] for d in done) == [0, 0, 1, 1], done
+    # Nothing of the array is left to run in Slurm.
+    wait_until(lambda: not any(t[2] in ("RUNNING", "PENDING")
+                               for tasks in array_tasks(cluster).values() for t in tasks),
+               30, what="the array's tasks to leave Slurm's queue")
+
+
+def test_a_task_killed_on_its_node_is_requeued_and_resumes_from_its_checkpoint(
+        cluster, server, client):
+    # Two variants with the same values: the task that is killed and the one that is not
+    # must end with the same frames.
+    same = fluid_scene(1.5, 0.1)["fluid"]["viscosity"]
+    r = client.post("/v1/studies", {"base": fluid_scene(1.5, 0.1),
+                                    "variants": [{"/fluid/viscosity": same}] * 2})
+    assert r.status == 201, r
+    job, ref = [j["id"] for j in r.json()["jobs"]]
+    wait_until(lambda: any(e["event"] == "checkpoint" for e in run_log(server, job))
+               and client.get(f"/v1/jobs/{job}").json()["frames"] >= 3, 120,
+               what="a checkpoint and three frames")
+    (array_id, task), = task_outputs(server, job)
+    slurm_id = f"{array_id}_{task}"
+    assert task_states(cluster, array_id)[slurm_id] == "RUNNING"
+    cluster.run("scancel", "--signal=KILL", "--batch", slurm_id)
+    wait_until(lambda: task_states(cluster, array_id).get(slurm_id) == "FAILED", 30,
+               what="the kill to land")
+    cluster.run("scontrol", "requeue", slurm_id)
+    # The kill revoked the run's credential; slurmd refuses a relaunch whose new credential is
+    # dated within the same second ("Job credential revoked", the task ends FAILED without
+    # running). Slurm's own requeue delay avoids that; skipping it, wait out the second.
+    time.sleep(1.5)
+    cluster.run("scontrol", "update", f"JobId={slurm_id}", "StartTime=now")
+
+    done = client.wait_for(job, timeout=180)
+    assert done["status"] == "succeeded", (done["error"], run_log(server, job)[-3:],
+                                           server.stderr()[-2000:])
+    assert done["attempts"] == 2, done
+    starts = [e for e in run_log(server, job) if e["event"] == "start"]
+    assert [s["resumed"] for s in starts] == [False, True], starts
+    assert starts[1]["step"] > 0, "the second attempt started over instead of resuming"
+    assert [e["outcome"] for e in run_log(server, job) if e["event"] == "end"] == ["finished"]
+    # Requeued as the same task of the same array, not submitted again.
+    assert task_outputs(server, job) == [[array_id, task]]
+    assert client.wait_for(ref, timeout=180)["status"] == "succeeded"
+    a, b = frames_of(client, job), frames_of(client, ref)
+    assert [(f["index"], f["step"]) for f in a] == [(f["index"], f["step"]) for f in b]
+    fa, fb = frame(client, job, len(a) - 1), frame(client, ref, len(b) - 1)
+    assert fa["position"] == fb["position"] and fa["velocity"] == fb["velocity"]
+
+
+def test_a_restarted_server_maps_a_studys_tasks_back_to_their_jobs(cluster):
+    data = cluster.dir / "data-array-restart"
+    first = slurm_server(data).start()
+    client = first.client()
+    try:
+        study = create_study(client, [{"/time/end": 1.5}, {"/time/end": 0.2}])
+        long_job, short_job = [j["id"] for j in study["jobs"]]
+        wait_until(lambda: client.get(f"/v1/jobs/{long_job}").json()["frames"] >= 2 and
+                   client.get(f"/v1/jobs/{short_job}").json()["status"] == "running",
+                   120, what="both tasks running")
+    finally:
+        client.close()
+        assert first.stop() == 0
+    (array_id, short_task), = task_outputs(first, short_job)
+    wait_until(lambda: task_states(cluster, array_id).get(f"{array_id}_{short_task}")
+               == "COMPLETED", 120, what="the short task to end in Slurm")
+
+    second = slurm_server(data).start()
+    client = second.client()
+    try:
+        for job_id, frames in ((short_job, 3), (long_job, 16)):
+            done = client.wait_for(job_id, timeout=180)
+            assert done["status"] == "succeeded", (done, second.stderr()[-2000:])
+            assert done["attempts"] == 1, "the restart submitted the job again"
+            assert [f["index"] for f in frames_of(client, job_id)] == list(range(frames))
+            assert [o[0] for o in task_outputs(second, job_id)] == [array_id]
+        assert f"is Slurm job {array_id}_" in second.stderr()
+    finally:
+        client.close()
+        second.stop()

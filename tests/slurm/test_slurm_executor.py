@@ -170,6 +170,7 @@ def test_a_job_killed_on_its_node_is_requeued_and_resumes_from_its_checkpoint(
     wait_until(lambda: [s for _, s in slurm_jobs(cluster, job["id"])] == ["FAILED"], 30,
                what="the kill to land")
     cluster.run("scontrol", "requeue", slurm_id)
+    time.sleep(1.5)  # a relaunch in the kill's second is refused (see the array task's test)
     cluster.run("scontrol", "update", f"JobId={slurm_id}", "StartTime=now")
     print(f"killed at step {before['step']} with {before['frames']} frame(s)")
 

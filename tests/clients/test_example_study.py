@@ -1,7 +1,7 @@
-"""The example study script, run as a user would (the venv's python) against a real server.
-Its default base is the leaflet in the fluid, whose runs still stop with a density-drift
-diagnosis after ~0.03 s (issue 3); here it runs on the solid-only plate, which exercises the
-same API calls, the study table and the plot."""
+"""The example study script, run as a user would (the venv's python) against a real server:
+with its own defaults (the paper's leaflet in the pulsed channel at the test resolution, over
+the start of the opening phase), and on the solid-only plate, whose opening against G has a
+clear reference (a linear cantilever's sag falls tenfold over a decade of G)."""
 import json
 import subprocess
 
@@ -16,7 +16,8 @@ def test_shear_modulus_study_plots_opening_against_g(venv, server, tmp_path):
     out = tmp_path / "opening.png"
     r = subprocess.run([str(venv / "bin" / "python"), str(SCRIPT),
                         "--url", f"http://127.0.0.1:{server.port}", "--base", str(base),
-                        "--end", "0", "--dx", "0", "--g-min", "3e5", "--g-max", "3e6",
+                        "--end", "0", "--dx", "0", "--solid-dx", "0",
+                        "--g-min", "3e5", "--g-max", "3e6",
                         "--points", "3", "-o", str(out)],
                        capture_output=True, text=True, timeout=600)
     print(r.stdout, r.stderr)
@@ -35,4 +36,24 @@ def test_shear_modulus_study_plots_opening_against_g(venv, server, tmp_path):
     assert out.stat().st_size > 5000
     table = (tmp_path / "opening.csv").read_text().splitlines()
     assert table[0].startswith("id,status,/bodies/0/material/shear_modulus,wall_s,")
+    assert len(table) == 4 and all(",succeeded," in row for row in table[1:])
+
+
+def test_the_default_study_runs_the_leaflet_in_the_flow(venv, server, tmp_path):
+    # As a new user runs it, only shortened (0.03 s of the opening phase, 3 values of G) to
+    # keep the suite short: every job must succeed, the leaflet must open at every G (the
+    # inlet flow is positive), and the table and the plot must be written.
+    out = tmp_path / "opening.png"
+    r = subprocess.run([str(venv / "bin" / "python"), str(SCRIPT),
+                        "--url", f"http://127.0.0.1:{server.port}", "--end", "0.03",
+                        "--points", "3", "-o", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    print(r.stdout, r.stderr)
+    assert r.returncode == 0, r.stderr
+    lines = [l for l in r.stdout.splitlines() if l.startswith("G =")]
+    assert len(lines) == 3
+    angle = [float(l.split("=")[2].split()[0]) for l in lines]
+    assert all(a > 0 for a in angle), angle
+    assert out.stat().st_size > 5000
+    table = (tmp_path / "opening.csv").read_text().splitlines()
     assert len(table) == 4 and all(",succeeded," in row for row in table[1:])

@@ -5,9 +5,11 @@ against G.
     mitralsph-server --data /tmp/mitralsph &        # a local server on 127.0.0.1:8080
     .venv/bin/python clients/python/examples/shear_modulus_study.py -o opening.png
 
-By default it runs the default scene (the paper's leaflet in a pulsed channel) with a coarser
-resolution and a shorter pulse so that a laptop finishes it; --base takes another scene
-(--end 0 and --dx 0 keep the scene's own values). The table is written beside the plot as CSV.
+By default it runs the default scene (the paper's leaflet in a pulsed channel) at the test
+resolution (fluid 1 mm, leaflet 0.25 mm) over the first 0.1 s of the opening phase, so that a
+laptop finishes the five jobs in about a minute (the default scene does not run a full period
+yet: see the README); --base takes another scene (--end 0, --dx 0 and --solid-dx 0 keep the
+scene's own values). The table is written beside the plot as CSV.
 """
 import argparse
 import json
@@ -26,8 +28,10 @@ def main(argv=None):
     p.add_argument("--g-min", type=float, default=1.2e5, help="Pa (default %(default)g)")
     p.add_argument("--g-max", type=float, default=1.2e6, help="Pa (default %(default)g)")
     p.add_argument("--points", type=int, default=5)
-    p.add_argument("--end", type=float, default=0.25, help="time.end, s (0: keep the scene's)")
+    p.add_argument("--end", type=float, default=0.1, help="time.end, s (0: keep the scene's)")
     p.add_argument("--dx", type=float, default=1e-3, help="resolution.dx, m (0: keep)")
+    p.add_argument("--solid-dx", type=float, default=2.5e-4,
+                   help="the bodies' own spacing, m (0: keep)")
     p.add_argument("--body", help="body name (default: the scene's first body)")
     p.add_argument("--timeout", type=float, default=3600)
     p.add_argument("-o", "--output", default="opening_vs_shear_modulus.png")
@@ -42,18 +46,28 @@ def main(argv=None):
     if a.dx > 0:
         base.setdefault("resolution", {})["dx"] = a.dx
     n = max(2, a.points)
-    ratio = (a.g_max / a.g_min) ** (1.0 / (n - 1))
-    values = [a.g_min * ratio ** k for k in range(n)]
 
     with mitralsph.Client(a.url) as c:
-        study = c.study(base, sweep={POINTER: values}, tags=["shear-modulus-study"])
-        print(f"study {study['id']}: {len(study['jobs'])} jobs", file=sys.stderr)
-        study = c.wait_study(study["id"], timeout=a.timeout)
-        rows = c.study_table(study["id"], dataframe=False)
-        csv_path = a.output.rsplit(".", 1)[0] + ".csv"
-        with open(csv_path, "w") as f:
-            f.write(c.study_csv(study["id"]))
-        body = a.body or c.scene(rows[0]["id"])["bodies"][0]["name"]
+        if a.solid_dx > 0:
+            # Arrays replace whole in a merge patch: the bodies come from the base scene, or
+            # from the server's defaults, each with its spacing set.
+            bodies = base.get("bodies", c.defaults()["bodies"]) or []
+            base["bodies"] = [dict(b, dx=a.solid_dx) for b in bodies]
+        return run_study(c, a, base, n)
+
+
+def run_study(c, a, base, n):
+    """Submits the sweep, waits for it, writes the CSV and the plot; 0 if every job ran."""
+    ratio = (a.g_max / a.g_min) ** (1.0 / (n - 1))
+    values = [a.g_min * ratio ** k for k in range(n)]
+    study = c.study(base, sweep={POINTER: values}, tags=["shear-modulus-study"])
+    print(f"study {study['id']}: {len(study['jobs'])} jobs", file=sys.stderr)
+    study = c.wait_study(study["id"], timeout=a.timeout)
+    rows = c.study_table(study["id"], dataframe=False)
+    csv_path = a.output.rsplit(".", 1)[0] + ".csv"
+    with open(csv_path, "w") as f:
+        f.write(c.study_csv(study["id"]))
+    body = a.body or c.scene(rows[0]["id"])["bodies"][0]["name"]
 
     failed = [r for r in rows if r["status"] != "succeeded"]
     for r in failed:

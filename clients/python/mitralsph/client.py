@@ -76,6 +76,10 @@ class Client:
     def get(self, job_id):
         return self._json("GET", f"/v1/jobs/{_quote(job_id)}")
 
+    def defaults(self):
+        """The server's default scene (the paper's case), every field filled in."""
+        return self._json("GET", "/v1/scene/defaults")
+
     def scene(self, job_id):
         """The job's full scene, defaults filled in."""
         return self._json("GET", f"/v1/jobs/{_quote(job_id)}/scene")

@@ -10,22 +10,26 @@ from client_support import SOURCE_DIR, plate_scene
 SCRIPT = SOURCE_DIR / "clients" / "python" / "examples" / "shear_modulus_study.py"
 
 
-def test_shear_modulus_study_plots_opening_against_g(venv, server, tmp_path):
-    base = tmp_path / "plate.json"
-    base.write_text(json.dumps(plate_scene(end=0.2)))
-    out = tmp_path / "opening.png"
+def run_script(venv, server, out, *args):
+    """Runs the script with the venv's python; returns its printed G values and angles."""
     r = subprocess.run([str(venv / "bin" / "python"), str(SCRIPT),
-                        "--url", f"http://127.0.0.1:{server.port}", "--base", str(base),
-                        "--end", "0", "--dx", "0", "--solid-dx", "0",
-                        "--g-min", "3e5", "--g-max", "3e6",
-                        "--points", "3", "-o", str(out)],
+                        "--url", f"http://127.0.0.1:{server.port}", *args, "-o", str(out)],
                        capture_output=True, text=True, timeout=600)
     print(r.stdout, r.stderr)
     assert r.returncode == 0, r.stderr
     lines = [l for l in r.stdout.splitlines() if l.startswith("G =")]
-    assert len(lines) == 3
     g = [float(l.split()[2]) for l in lines]
     angle = [float(l.split("=")[2].split()[0]) for l in lines]
+    return g, angle
+
+
+def test_shear_modulus_study_plots_opening_against_g(venv, server, tmp_path):
+    base = tmp_path / "plate.json"
+    base.write_text(json.dumps(plate_scene(end=0.2)))
+    out = tmp_path / "opening.png"
+    g, angle = run_script(venv, server, out, "--base", str(base), "--end", "0", "--dx", "0",
+                          "--solid-dx", "0", "--g-min", "3e5", "--g-max", "3e6", "--points", "3")
+    assert len(g) == 3
     # Printed with 4 significant digits: a decade in log-spaced steps.
     for got, want in zip(g, (3e5, 3e5 * 10 ** 0.5, 3e6)):
         assert abs(got - want) <= 5e-4 * want
@@ -44,15 +48,8 @@ def test_the_default_study_runs_the_leaflet_in_the_flow(venv, server, tmp_path):
     # keep the suite short: every job must succeed, the leaflet must open at every G (the
     # inlet flow is positive), and the table and the plot must be written.
     out = tmp_path / "opening.png"
-    r = subprocess.run([str(venv / "bin" / "python"), str(SCRIPT),
-                        "--url", f"http://127.0.0.1:{server.port}", "--end", "0.03",
-                        "--points", "3", "-o", str(out)],
-                       capture_output=True, text=True, timeout=600)
-    print(r.stdout, r.stderr)
-    assert r.returncode == 0, r.stderr
-    lines = [l for l in r.stdout.splitlines() if l.startswith("G =")]
-    assert len(lines) == 3
-    angle = [float(l.split("=")[2].split()[0]) for l in lines]
+    g, angle = run_script(venv, server, out, "--end", "0.03", "--points", "3")
+    assert len(g) == 3
     assert all(a > 0 for a in angle), angle
     assert out.stat().st_size > 5000
     table = (tmp_path / "opening.csv").read_text().splitlines()

@@ -38,10 +38,10 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   if (solid_) {
     // Which side of each thin body the fluid near it is on (to count crossings), and the
     // fluid pairs that reach through a body: they see the body instead (leaflet_guard.hpp).
-    const std::vector<MidSurface> surfaces = buildMidSurfaces(ps, w.solid);
-    sideOfSurfaces(ps, surfaces, 2 * w.disc.h, side_before_);
-    shieldAcrossSurfaces(ps, nl, surfaces, 2 * w.disc.h, shield_);
-    setShieldVelocity(ps, w.solid, surfaces, ps.v, shield_);
+    surfaces_ = buildMidSurfaces(ps, w.solid);
+    sideOfSurfaces(ps, surfaces_, 2 * w.disc.h, side_before_);
+    shieldAcrossSurfaces(ps, nl, surfaces_, 2 * w.disc.h, shield_);
+    setShieldVelocity(ps, w.solid, surfaces_, ps.v, shield_);
     restDensities(ps, body_density_, rho0_, rest_);
     computeContinuumDensity(ps, nl, w.W0(), rest_, ps.rho);
   } else {
@@ -149,7 +149,8 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   ps.syncImages(u_star_);
 
   // 2. Intermediate density from continuity (Eq. 19).
-  if (shield) setShieldVelocity(ps, w.solid, buildMidSurfaces(ps, w.solid), u_star_, shield_);
+  // (Every pass starts from the solid's positions at t: the step's mid-surfaces hold.)
+  if (shield) setShieldVelocity(ps, w.solid, surfaces_, u_star_, shield_);
   computeDensityRate(ps, nl, u_star_, drho_, shield);
 
   // 3. Pressure Poisson equation (Eqs. 13, 22), boundary rows from the boundaries.
@@ -200,6 +201,8 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
 std::size_t IsphScheme::scratchBytes() const {
   const auto v2 = [](const std::vector<Vec2>& v) { return v.capacity() * sizeof(Vec2); };
   return v2(visc_) + v2(u_star_) + v2(u_old_) + v2(dp_) + v2(u_xsph_) + v2(accel_) +
+         v2(ustar_base_) + v2(x_start_) + v2(v_end_start_) + v2(dp_solid_) +
+         S_start_.capacity() * sizeof(Stress4) + shield_.across.capacity() + v2(shield_.v) +
          (drho_.capacity() + dirichlet_.capacity()) * sizeof(Real) + pressure_.memoryBytes();
 }
 

@@ -43,7 +43,8 @@ class IsphScheme {
   std::vector<signed char> side_before_, side_after_;
   bool project(World& w, Real dt, const Vec2& g, bool again, StepReport& report);
 
-  FluidShield shield_;  // fluid pairs across a thin body, this step
+  std::vector<MidSurface> surfaces_;  // the thin bodies' mid-surfaces at t, this step
+  FluidShield shield_;                // fluid pairs across a thin body, this step
   // Coupling passes: u* before the first, the solid's state at t, its pressure acceleration.
   std::vector<Vec2> ustar_base_, x_start_, v_end_start_, dp_solid_;
   std::vector<Stress4> S_start_;

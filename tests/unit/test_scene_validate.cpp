@@ -171,6 +171,10 @@ const RuleCase kRuleCases[] = {
   {"wall_body_into_wall_layers", wallBody(R"({"type": "rectangle", "min": [0.05, -0.001], "max": [0.06, 0.01]})"), "/bodies/0/shape", "inside_domain"},
   {"elastic_without_clamp_into_wall", withBody(R"({"name": "l", "kind": "elastic", "shape": {"type": "rectangle", "min": [0.01, -0.001], "max": [0.0105, 0.019]}})"), "/bodies/0/shape", "inside_domain"},
   {"elastic_outside_its_clamp", withBody(R"({"name": "l", "kind": "elastic", "shape": {"type": "rectangle", "min": [0.009, -0.001], "max": [0.0105, 0.019]}, "clamp": {"type": "rectangle", "min": [0.0095, -0.002], "max": [0.011, 0.0005]}})"), "/bodies/0/shape", "inside_domain"},
+  // Found by fuzz_scene: a body 1e300 m long, or one whose extent overflows to inf, once
+  // reached an int conversion of its grid count that UBSan reports.
+  {"elastic_reaching_1e300", withBody(R"({"name": "l", "kind": "elastic", "shape": {"type": "rectangle", "min": [0.0095, -0.001], "max": [1e300, 0.019]}, "clamp": {"type": "rectangle", "min": [0.0095, -0.001], "max": [0.011, 0.0005]}})"), "/bodies/0/shape", "inside_domain"},
+  {"elastic_extent_overflows", withBody(R"({"name": "l", "kind": "elastic", "shape": {"type": "rectangle", "min": [-1.7e308, -0.001], "max": [1.7e308, 0.019]}, "clamp": {"type": "rectangle", "min": [0.0095, -0.001], "max": [0.011, 0.0005]}})"), "/bodies/0/shape", "inside_domain"},
   {"clamp_beyond_wall_layers", leaflet(R"("clamp": {"type": "rectangle", "min": [0.0095, -0.003], "max": [0.011, 0.0005]})"), "/bodies/0/clamp", "inside_domain"},
   {"clamp_past_symmetry", leaflet(R"("clamp": {"type": "rectangle", "min": [0.0095, 0.018], "max": [0.011, 0.021]})"), "/bodies/0/clamp", "inside_domain"},
   {"clamp_misses_body", leaflet(R"("clamp": {"type": "rectangle", "min": [0.05, 0.0], "max": [0.06, 0.001]})"), "/bodies/0/clamp", "clamp_misses_body"},

@@ -131,8 +131,13 @@ Real thickness(const Shape& s) {
 template <class F>
 bool anyGridPoint(const Vec2& lo, const Vec2& hi, Real spacing, F f) {
   const Vec2 extent = (hi - lo).cwiseMax(Vec2::Zero());
-  const int nx = std::clamp(static_cast<int>(std::ceil(extent.x() / spacing)), 1, 512);
-  const int ny = std::clamp(static_cast<int>(std::ceil(extent.y() / spacing)), 1, 512);
+  // Clamped in floating point before the cast: a shape of 1e300 m (or one whose extent
+  // overflows to inf) gives a count no int holds, and converting that is undefined.
+  const auto count = [spacing](Real e) {
+    const Real n = std::ceil(e / spacing);
+    return n >= 512.0 ? 512 : (n >= 1.0 ? static_cast<int>(n) : 1);
+  };
+  const int nx = count(extent.x()), ny = count(extent.y());
   for (int i = 0; i <= nx; ++i) {
     for (int j = 0; j <= ny; ++j) {
       if (f(Vec2(lo.x() + extent.x() * i / nx, lo.y() + extent.y() * j / ny))) return true;

@@ -28,6 +28,8 @@ std::string frameName(int index);
 std::optional<int> parseFrameName(const std::string& name);
 // Names of the links directly under `group`, in name order.
 std::vector<std::string> childNames(hid_t group, const std::filesystem::path& path);
+// The number of links in a group (from its header; no iteration).
+std::int64_t linkCount(hid_t group, const std::filesystem::path& path);
 // The frames_complete marker of /snapshots, or "every frame" for a file without one.
 std::int64_t framesComplete(hid_t snapshots, const std::filesystem::path& path);
 

@@ -72,6 +72,16 @@ bool linkExists(hid_t loc, const std::string& name, const std::filesystem::path&
   return r > 0;
 }
 
+}  // namespace
+
+std::int64_t linkCount(hid_t group, const std::filesystem::path& path) {
+  H5G_info_t info;
+  h5::checkOk(H5Gget_info(group, &info), "cannot read the link count of a group in", path);
+  return static_cast<std::int64_t>(info.nlinks);
+}
+
+namespace {
+
 std::out_of_range noSuchFrame(int frame, const std::filesystem::path& path) {
   return std::out_of_range("frame " + std::to_string(frame) + " does not exist in '" +
                            path.string() + "'");
@@ -169,17 +179,23 @@ std::vector<FrameSummary> listFramesIn(hid_t file, const std::filesystem::path& 
   try {
     if (!linkExists(file, "snapshots", path)) return out;
     h5::Handle snapshots = h5::openGroup(file, "snapshots", path);
-    const std::int64_t complete = framesComplete(snapshots.get(), path);
-    for (const std::string& name : childNames(snapshots.get(), path)) {
-      const auto index = parseFrameName(name);
-      if (!index || *index >= complete) continue;
+    // Frames are looked up by name below the marker, never by iterating /snapshots: a kill
+    // can leave the link index of the frame in flight half-written, and H5Literate over that
+    // dense storage crashed in HDF5's own clean-up (a double free, 1 in ~500 SIGKILL trials);
+    // a lookup reads only checksummed B-tree nodes and fails cleanly, and then the scan below
+    // takes over.
+    const std::int64_t limit = std::min<std::int64_t>(framesComplete(snapshots.get(), path),
+                                                      linkCount(snapshots.get(), path));
+    for (int index = 0; index < limit; ++index) {
+      const std::string name = frameName(index);
+      if (!linkExists(snapshots.get(), name, path)) continue;
       const hid_t g = H5Gopen2(snapshots.get(), name.c_str(), H5P_DEFAULT);
       if (g < 0) {
         H5Eclear2(H5E_DEFAULT);
         continue;
       }
       h5::Handle group(g, H5Gclose);
-      summary(g, *index);
+      summary(g, index);
     }
   } catch (const std::runtime_error&) {
     // The crash tore /snapshots: list the frame groups that are still intact.

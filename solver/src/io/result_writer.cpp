@@ -354,9 +354,12 @@ std::unique_ptr<ResultWriter::Impl> openForResume(const std::filesystem::path& p
   h5::writeScalar<std::int64_t>(impl->snapshots.get(), fmt::kGeneration, impl->generation, path);
   impl->setFramesComplete(next_frame);
   impl->flushFile(true);
-  for (const std::string& name : fmt::childNames(impl->snapshots.get(), path)) {
-    const auto index = fmt::parseFrameName(name);
-    if (!index || *index >= next_frame)
+  // Later frames go by name (frames are numbered from 0 without gaps), not by iterating
+  // /snapshots, whose link index a kill may have torn (see listFramesIn).
+  const std::int64_t links = fmt::linkCount(impl->snapshots.get(), path);
+  for (std::int64_t i = next_frame; i <= next_frame + links; ++i) {
+    const std::string name = fmt::frameName(static_cast<int>(i));
+    if (h5::exists(impl->snapshots.get(), name))
       h5::checkOk(H5Ldelete(impl->snapshots.get(), name.c_str(), H5P_DEFAULT),
                   "cannot drop a later frame from", path);
   }

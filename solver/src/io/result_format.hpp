@@ -23,6 +23,8 @@ inline constexpr const char* kFramesComplete = "frames_complete";
 // Attribute of /snapshots and of each frame group: raised by every reopen(), so that a recovery
 // scan can tell a frame written after a resume from an unlinked one it replaced.
 inline constexpr const char* kGeneration = "generation";
+// 1 while a writer has the file open, 0 once it closed it after writes that all succeeded.
+inline constexpr const char* kWriting = "writing";
 
 std::string frameName(int index);
 std::optional<int> parseFrameName(const std::string& name);

@@ -115,6 +115,7 @@ struct ResultWriter::Impl {
   std::map<std::string, Series> series;  // by "bodies/NAME" or "probes/NAME"
   bool write_xdmf = true;
   std::int64_t generation = 0;
+  bool failed = false;  // a write threw: the file may hold a torn block, close leaves it marked
 
   void requireOpen() const {
     if (!file) throw std::logic_error("result file '" + path.string() + "' is closed");
@@ -128,6 +129,7 @@ struct ResultWriter::Impl {
     snapshots = h5::createGroup(file.get(), "snapshots", path);
     h5::writeScalar<std::int64_t>(snapshots.get(), fmt::kFramesComplete, 0, path);
     h5::writeScalar<std::int64_t>(snapshots.get(), fmt::kGeneration, 0, path);
+    h5::writeScalar<std::int64_t>(snapshots.get(), fmt::kWriting, 1, path);
     bodies = h5::createGroup(file.get(), "bodies", path);
     probes = h5::createGroup(file.get(), "probes", path);
   }
@@ -282,6 +284,7 @@ struct ResultWriter::Impl {
     if (!file) return;
     writePendingBodies();
     series.clear();
+    if (!failed) h5::writeScalar<std::int64_t>(snapshots.get(), fmt::kWriting, 0, path);
     snapshots.reset();
     bodies.reset();
     probes.reset();
@@ -322,6 +325,13 @@ std::unique_ptr<ResultWriter::Impl> openForResume(const std::filesystem::path& p
   // resume makes, before any frame of this generation is written).
   impl->probes = h5::exists(file, "probes") ? h5::openGroup(file, "probes", path)
                                             : h5::createGroup(file, "probes", path);
+  // A file its writer did not close (killed, or a write failed) is rebuilt by the caller: a
+  // kill during a flush can leave /snapshots' link index inconsistent across blocks whose
+  // checksums each hold, and HDF5 then fails (or crashed) on the next link it inserts or
+  // lists. Looking up the kept frames by name does not find that (1 in ~1000 SIGKILL trials).
+  if (!h5::hasAttribute(impl->snapshots.get(), fmt::kWriting) ||
+      h5::readScalar<std::int64_t>(impl->snapshots.get(), fmt::kWriting, path) != 0)
+    throw std::runtime_error("its last writer did not close it");
   const std::int64_t complete = fmt::framesComplete(impl->snapshots.get(), path);
   if (complete < next_frame)
     throw std::runtime_error(
@@ -353,6 +363,7 @@ std::unique_ptr<ResultWriter::Impl> openForResume(const std::filesystem::path& p
   ++impl->generation;
   h5::writeScalar<std::int64_t>(impl->snapshots.get(), fmt::kGeneration, impl->generation, path);
   impl->setFramesComplete(next_frame);
+  h5::writeScalar<std::int64_t>(impl->snapshots.get(), fmt::kWriting, 1, path);
   impl->flushFile(true);
   // Later frames go by name (frames are numbered from 0 without gaps), not by iterating
   // /snapshots, whose link index a kill may have torn (see listFramesIn).
@@ -503,12 +514,20 @@ int ResultWriter::writeFrame(const FrameData& frame) {
   Hdf5Lock lock;
   impl_->requireOpen();
   const int index = static_cast<int>(impl_->frames.size());
-  impl_->writeFrameGroup(frame, index);
+  try {
+    impl_->writeFrameGroup(frame, index);
+  } catch (const std::invalid_argument&) {
+    throw;  // a frame refused before anything was written
+  } catch (...) {
+    impl_->failed = true;
+    throw;
+  }
   try {
     impl_->commit();
     impl_->setFramesComplete(index + 1);
     impl_->flushFile(false);
   } catch (...) {
+    impl_->failed = true;
     impl_->frames.pop_back();
     throw;
   }
@@ -604,7 +623,12 @@ void ResultWriter::writeDiagnosis(const Diagnosis& d) {
 void ResultWriter::flush() {
   Hdf5Lock lock;
   impl_->requireOpen();
-  impl_->commit();
+  try {
+    impl_->commit();
+  } catch (...) {
+    impl_->failed = true;
+    throw;
+  }
 }
 
 void ResultWriter::close() {

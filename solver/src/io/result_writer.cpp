@@ -491,6 +491,20 @@ std::unique_ptr<ResultWriter> ResultWriter::reopen(const std::filesystem::path& 
                              "': it does not exist");
   Hdf5Lock lock;
   std::unique_ptr<ResultWriter> w(new ResultWriter());
+  // Whether the last writer closed the file is read with the file open read-only: opening a
+  // killed writer's file for writing and closing it again lets HDF5 truncate it to the end
+  // its superblock records, which lost a committed frame in 1 of 600 SIGKILL trials.
+  std::string unclean;
+  try {
+    h5::Handle f = h5::openFile(path, false);
+    h5::Handle snapshots = h5::openGroup(f.get(), "snapshots", path);
+    if (!h5::hasAttribute(snapshots.get(), fmt::kWriting) ||
+        h5::readScalar<std::int64_t>(snapshots.get(), fmt::kWriting, path) != 0)
+      unclean = "its last writer did not close it";
+  } catch (const std::exception& e) {
+    unclean = e.what();
+  }
+  if (!unclean.empty()) rebuild(path, next_frame, last_time, unclean);
   try {
     w->impl_ = openForResume(path, next_frame, last_time);
   } catch (const std::exception& e) {

@@ -97,6 +97,31 @@ void OpenBoundary::prepare(ParticleSet& ps, Real t) {
     if (ps.kind[i] == kind_) ps.v[i] = row_speed_[rowOf(frame_.eta(ps.x[i]))] * frame_.n;
 }
 
+Real OpenBoundary::inflow() const {
+  Real q = 0;
+  for (Real u : row_speed_) q += u * lattice_.dt;
+  return q;
+}
+
+void OpenBoundary::shiftOutletSpeed(ParticleSet& ps, Real c) {
+  if (isInlet()) return;
+  for (Real& u : row_speed_) u += c;
+  for (Index i = 0; i < ps.n_real; ++i)
+    if (ps.kind[i] == kind_) ps.v[i] += c * frame_.n;
+}
+
+void prepareOpenBoundaries(std::vector<OpenBoundary>& open, ParticleSet& ps, Real t, bool balance) {
+  Real net = 0, outlet_length = 0;
+  for (OpenBoundary& ob : open) {
+    ob.prepare(ps, t);
+    net += ob.inflow();
+    if (!ob.isInlet()) outlet_length += ob.length();
+  }
+  if (!balance || outlet_length <= 0) return;
+  const Real c = -net / outlet_length;
+  for (OpenBoundary& ob : open) ob.shiftOutletSpeed(ps, c);
+}
+
 void OpenBoundary::exchange(ParticleSet& ps, Real dt, std::vector<char>& remove,
                             std::vector<Spawn>& spawned) {
   const Real d = depth();

@@ -125,6 +125,24 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   // or the imbalance lands as a point source on the pinned particle.
   // (For a symmetric operator the consistent source sums to zero over all fluid rows, the
   // pinned one's included; the mean is then zero and nothing changes.)
+  // (remove_source_mean: the scheme asks for it where the fluid has open sides.) With an
+  // outlet (a Dirichlet row) the system is regular and a source with a non-zero mean
+  // over the fluid is solvable: its response is a parabolic pressure and a uniform divergence
+  // that drains through the outlet. The fluid is incompressible and the open sides' flow rates
+  // sum to zero (prepareOpenBoundaries; with elastic bodies only up to the solid's small change
+  // of area, which the outlet takes up), so such a mean is discretisation error, and it is
+  // removed as the density error's mean is. On the paper's channel without the leaflet, this,
+  // the wall-image continuity (computeDensityRate) and the outlet balance together took the
+  // mid-channel flow-rate error from 2.2% to 0.7% of the peak inflow (issue 2).
+  if (!pinned_ && in.remove_source_mean) {
+    double mean = 0;
+    long cnt = 0;
+    for (Index i = 0; i < n; ++i)
+      if (ps.kind[i] == Kind::fluid) mean += b_[i], ++cnt;
+    if (cnt > 0) mean /= cnt;
+    for (Index i = 0; i < n; ++i)
+      if (ps.kind[i] == Kind::fluid) b_[i] -= mean;
+  }
   if (pinned_) {
     double mean = pin_source_;
     long cnt = 1;

@@ -76,7 +76,18 @@ void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
         // Across a thin body j stands for the body: no flow through it.
-        const Vec2 uj = shield && shield->isAcross(k) ? shield->v[i] : u[j];
+        Vec2 uj = shield && shield->isAcross(k) ? shield->v[i] : u[j];
+        if (ps.kind[j] == Kind::wall && ps.kind[i] == Kind::fluid &&
+            ps.wall_normal[j].squaredNorm() > 0.25) {
+          // A wall particle counts as the fluid's mirror image for the normal component,
+          // u_j = u_i - 2 ((u_i - u_w) . n) n, as a symmetry side's image does: the
+          // projection then sees the flow into the wall and no tangential jump (the no-slip
+          // is the viscous term's, Morris). With u_j = u_w the fluid's first rows could breathe
+          // towards the wall, a mode the projection left alone; it showed as a flow rate that
+          // grew linearly along the channel (issue 2: 2-3% of the peak inflow mid-channel).
+          const Vec2& nw = ps.wall_normal[j];
+          uj = u[i] - 2 * (u[i] - ps.wall_velocity[j]).dot(nw) * nw;
+        }
         s += ps.m[j] / ps.rho[j] * nl.F[k] * (u[i] - uj).dot(nl.rij[k]);
       }
       s *= ps.rho[i];

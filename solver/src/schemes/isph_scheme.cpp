@@ -30,8 +30,7 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
 
   // 0. Neighbourhood at x_t, summation density (Eq. 9). Buffer velocities are those at t,
   //    set at the end of the previous step.
-  if (w.step == 0)
-    for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t);
+  if (w.step == 0) prepareOpenBoundaries(w.open, ps, w.t, w.solid.empty());
   w.rebuildNeighbourhood();
   const NeighborList& nl = w.nl;
   const Index n = ps.n_real;
@@ -98,7 +97,7 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   //    their velocity at t + dt (prescribed, or extrapolated from the corrected fluid) and
   //    move by the same rule, so the interface neither opens nor compresses.
   computeXsphVelocity(ps, nl, w.scene.method.xsph_epsilon, u_xsph_, shield);
-  for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t + dt);
+  prepareOpenBoundaries(w.open, ps, w.t + dt, w.solid.empty());
   ShiftingParams sh;
   sh.A = w.scene.method.shifting;
   sh.h = w.disc.h;
@@ -173,6 +172,7 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   in.drho = &drho_;
   in.dirichlet = &dirichlet_;
   in.accel = &accel_;
+  in.remove_source_mean = !w.open.empty();
   if (solid_) in.rest_density = &rest_;
   in.shield = shield;
   if (solid_) in.clamped = &w.solid.clamped;

@@ -73,8 +73,7 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
   const Real half = 0.5 * dt;
 
   // 0. Neighbourhood at x_n, built once for the step. Buffers carry their velocity at t.
-  if (w.step == 0)
-    for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t);
+  if (w.step == 0) prepareOpenBoundaries(w.open, ps, w.t, w.solid.empty());
   w.rebuildNeighbourhood();
   const Index n = ps.n_real;
 
@@ -113,7 +112,7 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
     ps.v[i] = v_old_[i] + dt * acc_[i];
     ps.rho[i] = rho_old_[i] + dt * drho_[i];
   }
-  for (OpenBoundary& ob : w.open) ob.prepare(ps, w.t + dt);
+  prepareOpenBoundaries(w.open, ps, w.t + dt, w.solid.empty());
   ShiftingParams sh;
   sh.A = w.scene.method.shifting;
   sh.h = w.disc.h;

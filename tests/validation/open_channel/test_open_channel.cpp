@@ -1,7 +1,8 @@
 // The paper's channel without the leaflet ("bodies": []) for a full period of the reversing
 // sine inlet u = 0.1 sin(2 pi t / T): the buffers must neither lose nor pile up particles
 // (fluid count within 1%), the run must stay stable through the reversal, and the flow rate
-// through a mid-channel section is compared with the inlet's (printed at every output).
+// through a mid-channel section must match the inlet's within 1% of the peak inflow at every
+// output (issue 2; printed at every output).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -70,10 +71,11 @@ TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
         "|dQ|/Q_peak = %.3f\n",
         fa.info.time, n, 100.0 * (n - n0) / n0, q, q_in, flux_err);
     EXPECT_LT(count_err, 0.01) << "fluid count drifted at t = " << fa.info.time;
+    EXPECT_LT(flux_err, 0.01) << "mid-channel flow rate off the inlet's at t = " << fa.info.time;
   }
   std::printf(
-      "[open channel] max fluid-count change %.3f%%, max flux mismatch %.1f%% of peak "
-      "(issue 2 asks for 1%%; not yet met, see the issue notes)\n",
+      "[open channel] max fluid-count change %.3f%%, max flux mismatch %.2f%% of peak "
+      "(bound 1%%)\n",
       100 * worst_count, 100 * worst_flux);
   std::error_code ec;
   fs::remove(out, ec);

@@ -40,7 +40,14 @@ class OpenBoundary {
   // Fills the strip with buffer particles at t = 0.
   void seed(ParticleSet& ps, ParticleId& next_id) const;
   // Sets the buffer particles' velocities at time t (before the step's operators).
+  // Schemes call prepareOpenBoundaries() below, which also balances the outlets' flux.
   void prepare(ParticleSet& ps, Real t);
+  // The flow rate into the domain through this side per unit depth (m^2/s): each row's
+  // speed times its pitch, at the latest prepare().
+  Real inflow() const;
+  // Adds c to the normal speed of every row of an outlet and of its buffer particles.
+  void shiftOutletSpeed(ParticleSet& ps, Real c);
+  Real length() const { return frame_.length; }
   // The normal acceleration of the inlet's buffer at t (for pressure extrapolation).
   Vec2 acceleration(const Vec2& x, Real t) const;
   // A new buffer particle: where, and its row's velocity (it moves with the row from its
@@ -73,5 +80,18 @@ class OpenBoundary {
   std::vector<Real> sum_, cnt_;   // scratch for the outlet's extrapolation
   std::vector<Real> deepest_;     // scratch: each row's deepest buffer particle
 };
+
+// Prepares every open side at time t, then shifts the outlets' zero-gradient speeds by one
+// uniform amount c so that the flow rates into the domain sum to zero,
+//   sum over sides of sum over rows (u_row * pitch) = 0,
+// as they must for an incompressible fluid between walls that move only along themselves
+// (an incompressible solid keeps its area too). An outlet copies the fluid's velocity of the
+// step before while an inlet carries this step's, and without the shift that mismatch is a net
+// source that the projection spreads over the channel as a uniform divergence (issue 2).
+// Sides that are all outlets balance among themselves. `balance` false skips the shift: with
+// elastic bodies, whose sub-stepped SPH solid does not keep its area exactly, the outlet is
+// left to take up the difference (balanced, the paper's scene stopped with a density drift
+// behind the leaflet's root at t = 0.0645 s; unbalanced it ran to 0.684 s).
+void prepareOpenBoundaries(std::vector<OpenBoundary>& open, ParticleSet& ps, Real t, bool balance);
 
 }  // namespace mitralsph

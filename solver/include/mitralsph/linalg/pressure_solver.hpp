@@ -28,9 +28,10 @@ struct PressureInput {
   Real rho0 = 1000;
   Real dt = 0;
   Real eta2 = 0;
-  Vec2 g = Vec2::Zero();                         // body force at this step
-  Real relaxation = 1;                           // weight of the density error (rho0 - rho)
-  bool remove_density_bias = true;               // drop the density error's mean over the fluid
+  Vec2 g = Vec2::Zero();            // body force at this step
+  Real relaxation = 1;              // weight of the density error (rho0 - rho)
+  bool remove_density_bias = true;  // drop the density error's mean over the fluid
+  bool remove_source_mean = false;  // drop the whole source's mean over the fluid (open sides)
   const std::vector<Real>* drho = nullptr;       // Eq. 19 rate, per particle
   const std::vector<Real>* dirichlet = nullptr;  // per real particle; NaN where not fixed
   const std::vector<Vec2>* accel = nullptr;      // per real particle: boundary acceleration

@@ -415,8 +415,17 @@ void rebuild(const std::filesystem::path& path, int next_frame, Real last_time,
     const auto kinds = nlohmann::json::parse(h5::readStringAttribute(src.get(), "kinds", path))
                            .get<std::map<std::string, int>>();
     dst.create(scene, kinds);
+    // Each frame is read through a fresh handle, with no other handle on the file open (HDF5
+    // shares one metadata cache between handles on a file): reading frame after frame through
+    // one handle of a torn file once failed to find frame 1 that a fresh handle had just read
+    // (1 in 1300 SIGKILL trials).
+    src.reset();
     for (int i = 0; i < next_frame; ++i) {
-      FrameArrays a = fmt::readFrameIn(src.get(), i, {}, path);
+      FrameArrays a;
+      {
+        h5::Handle one = h5::openFile(path, false);
+        a = fmt::readFrameIn(one.get(), i, {}, path);
+      }
       FrameData f;
       f.time = a.info.time;
       f.step = a.info.step;
@@ -430,6 +439,7 @@ void rebuild(const std::filesystem::path& path, int next_frame, Real last_time,
       dst.writeFrameGroup(f, i);
     }
     dst.setFramesComplete(next_frame);
+    src = h5::openFile(path, false);
     for (const char* top : {"bodies", "probes"}) {
       if (!h5::exists(src.get(), top)) continue;
       h5::Handle group = h5::openGroup(src.get(), top, path);

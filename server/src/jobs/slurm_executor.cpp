@@ -443,6 +443,21 @@ void SlurmExecutor::pollOnce() {
     }
     Tracked& t = it->second;
     if (!st) {
+      // A run that wrote its normal end record has ended, whatever squeue lags: it finishes
+      // now rather than after the settle time, or the API shows it running beside the task
+      // that took its slot (3 running in a study capped at 2, once in six CI runs).
+      readLog(job, t);
+      if (t.run_end && t.run_end->value("outcome", "") == "finished" && !job.cancel_requested &&
+          !t.cancel_sent) {
+        SlurmJobState s;
+        s.slurm_id = t.slurm_id;
+        s.job_id = id;
+        s.state = "COMPLETED";
+        s.phase = phaseOf(s.state);
+        finish(job, t, s);
+        tracked_.erase(id);
+        continue;
+      }
       // squeue lists a job until a while after its end; one missing at once is a glitch.
       if (!t.missing_since) t.missing_since = now;
       if (now - *t.missing_since < kSettle) continue;

@@ -46,7 +46,10 @@ double particleBytes(const ParticleSet& ps) {
 }
 
 double neighbourBytes(const NeighborList& nl) {
-  return bytes(nl.offset) + bytes(nl.j) + bytes(nl.rij) + bytes(nl.r) + bytes(nl.W) + bytes(nl.F);
+  double found = 0;
+  for (const auto& f : nl.found) found += bytes(f);
+  return bytes(nl.offset) + bytes(nl.j) + bytes(nl.rij) + bytes(nl.r) + bytes(nl.W) + bytes(nl.F) +
+         found;
 }
 
 }  // namespace

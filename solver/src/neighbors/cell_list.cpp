@@ -5,7 +5,9 @@
 
 namespace mitralsph {
 
-void CellList::build(const std::vector<Vec2>& points, Index n, Real cell) {
+void CellList::build(const std::vector<Vec2>& points, Index n, Real reach, int cells_per_reach) {
+  span_ = std::max(1, cells_per_reach);
+  const Real cell = reach / span_;
   Vec2 lo = Vec2::Constant(0), hi = Vec2::Constant(0);
   if (n > 0) lo = hi = points[0];
   for (Index i = 1; i < n; ++i) {

@@ -1,50 +1,73 @@
 #include "mitralsph/neighbors/neighbor_list.hpp"
 
+#include <omp.h>
+
 namespace mitralsph {
 
 namespace {
+
+// W_ij and F_ij = (dW/dr)/r of one pair at distance r (F = 0 at r = 0).
+template <class K>
+inline void pairValues(const K& kernel, Real r, Real& W, Real& F) {
+  W = kernel.W(r);
+  F = r > 0 ? kernel.dWdr(r) / r : 0;
+}
 
 template <class K>
 void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& kernel,
            CellList& cells, NeighborList& out) {
   const Real support = kernel.support();
   const Real s2 = support * support;
-  cells.build(x, n_points, support);
+  cells.build(x, n_points, support, 2);
   out.offset.assign(n_query + 1, 0);
-  // Pass 1: count, so pass 2 writes each particle's slice without synchronisation.
-#pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
-  for (Index i = 0; i < n_query; ++i) {
-    Index c = 0;
-    const Vec2 xi = x[i];
-    cells.forEachNear(xi, [&](Index j) {
-      if (j != i && (xi - x[j]).squaredNorm() < s2) ++c;
-    });
-    out.offset[i + 1] = c;
-  }
-  for (Index i = 0; i < n_query; ++i) out.offset[i + 1] += out.offset[i];
-  const std::size_t np = out.offset[n_query];
-  out.j.resize(np);
-  out.rij.resize(np);
-  out.r.resize(np);
-  out.W.resize(np);
-  out.F.resize(np);
-#pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
-  for (Index i = 0; i < n_query; ++i) {
-    Index k = out.offset[i];
-    const Vec2 xi = x[i];
-    cells.forEachNear(xi, [&](Index j) {
-      if (j == i) return;
-      const Vec2 d = xi - x[j];
-      const Real r2 = d.squaredNorm();
-      if (r2 >= s2) return;
-      const Real r = std::sqrt(r2);
-      out.j[k] = j;
-      out.rij[k] = d;
-      out.r[k] = r;
-      out.W[k] = kernel.W(r);
-      out.F[k] = r > 0 ? kernel.dWdr(r) / r : 0;
-      ++k;
-    });
+  // One scan of the cells around each query: each thread keeps the j it found for its own
+  // contiguous range of queries (kept between steps, so no allocation once warm), the
+  // offsets follow from the counts, and each thread then writes its slice of the pair arrays.
+  // (The scan is most of the build: ~57 candidates in 3x3 cells for ~20 neighbours at h = 1.3 dx;
+  // scanning twice, once to count and once to fill, cost 38% of a WCSPH step.)
+  const bool parallel = n_query > kParallelThreshold;
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  if (static_cast<int>(out.found.size()) < threads) out.found.resize(threads);
+#pragma omp parallel num_threads(threads) if (parallel)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const Index a = static_cast<Index>(static_cast<long long>(n_query) * t / nt);
+    const Index b = static_cast<Index>(static_cast<long long>(n_query) * (t + 1) / nt);
+    std::vector<Index>& found = out.found[t];
+    found.clear();
+    for (Index i = a; i < b; ++i) {
+      const Vec2 xi = x[i];
+      const std::size_t before = found.size();
+      cells.forEachNear(xi, [&](Index j) {
+        if (j != i && (xi - x[j]).squaredNorm() < s2) found.push_back(j);
+      });
+      out.offset[i + 1] = static_cast<Index>(found.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (Index i = 0; i < n_query; ++i) out.offset[i + 1] += out.offset[i];
+      const std::size_t np = out.offset[n_query];
+      out.j.resize(np);
+      out.rij.resize(np);
+      out.r.resize(np);
+      out.W.resize(np);
+      out.F.resize(np);
+    }  // implicit barrier: every thread sees the offsets and the sized arrays
+    Index k = out.offset[a];
+    std::size_t q = 0;
+    for (Index i = a; i < b; ++i) {
+      const Vec2 xi = x[i];
+      for (const Index end = out.offset[i + 1]; k < end; ++k, ++q) {
+        const Index j = found[q];
+        const Vec2 d = xi - x[j];
+        const Real r = std::sqrt(d.squaredNorm());
+        out.j[k] = j;
+        out.rij[k] = d;
+        out.r[k] = r;
+        pairValues(kernel, r, out.W[k], out.F[k]);
+      }
+    }
   }
 }
 
@@ -58,8 +81,7 @@ void refresh(const std::vector<Vec2>& x, Index n_query, const K& kernel, Neighbo
       const Real r = d.norm();
       nl.rij[k] = d;
       nl.r[k] = r;
-      nl.W[k] = kernel.W(r);
-      nl.F[k] = r > 0 ? kernel.dWdr(r) / r : 0;
+      pairValues(kernel, r, nl.W[k], nl.F[k]);
     }
   }
 }

@@ -58,7 +58,7 @@ void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const Wcsp
       const Index j = nl.j[k];
       const Real F = nl.F[k], r = nl.r[k];
       const Vec2 rij = nl.rij[k];
-      const Real rhoj = rho[j], Vj = m[j] / rhoj;
+      const Real inv_rhoj = 1 / rho[j], rhoj = rho[j], Vj = m[j] * inv_rhoj;
       Vec2 du, duc;
       if (kind[j] == Kind::wall) {
         const Real da = morrisFluidDistance(x[i], x[j], ps.wall_normal[j], ps.wall_depth[j]);
@@ -69,7 +69,7 @@ void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const Wcsp
         if (isFluidPhase(kind[j])) diff += (rhoi - rhoj) * F * Vj;
       }
       const Real r2 = r * r, rs = rhoi + rhoj;
-      a -= (m[j] * (pi + p[j] / (rhoj * rhoj)) * F) * rij;
+      a -= (m[j] * (pi + p[j] * inv_rhoj * inv_rhoj) * F) * rij;
       a += (m[j] * visc * F * r2 / (rs * rs * (r2 + eta2))) * du;
       div += Vj * F * duc.dot(rij);
     }

@@ -8,16 +8,19 @@ namespace mitralsph {
 
 class CellList {
  public:
-  // Bins points[0, n) into square cells of side `cell`.
-  void build(const std::vector<Vec2>& points, Index n, Real cell);
-  // Calls f(j) for every point in the 3x3 cells around p (a superset of the support).
+  // Bins points[0, n) into square cells of side reach / cells_per_reach, so that every point within
+  // `reach` of p lies in the (2 cells_per_reach + 1)^2 cells around p's cell. Finer cells (2 per
+  // reach) scan 6.25 reach^2 of area instead of 9: about 40 candidates instead of 57 for the 20
+  // neighbours of h = 1.3 dx.
+  void build(const std::vector<Vec2>& points, Index n, Real reach, int cells_per_reach = 1);
+  // Calls f(j) for every point in the cells around p that cover `reach` (a superset).
   template <class F>
   void forEachNear(const Vec2& p, F&& f) const {
     const int cx = cellX(p.x()), cy = cellY(p.y());
-    for (int dy = -1; dy <= 1; ++dy) {
+    for (int dy = -span_; dy <= span_; ++dy) {
       const int y = cy + dy;
       if (y < 0 || y >= ny_) continue;
-      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+      const int x0 = std::max(cx - span_, 0), x1 = std::min(cx + span_, nx_ - 1);
       if (x0 > x1) continue;
       const Index b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
       for (Index k = b; k < e; ++k) f(sorted_[k]);
@@ -35,6 +38,7 @@ class CellList {
   Vec2 lo_ = Vec2::Zero();
   Real inv_ = 1;
   int nx_ = 1, ny_ = 1;
+  int span_ = 1;               // cells per reach
   std::vector<Index> start_;   // nx*ny + 1 offsets into sorted_
   std::vector<Index> sorted_;  // point indices, grouped by cell
   std::vector<int> cell_;      // scratch: cell of each point

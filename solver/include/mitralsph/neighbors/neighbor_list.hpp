@@ -14,6 +14,7 @@ struct NeighborList {
   std::vector<Index> j;
   std::vector<Vec2> rij;
   std::vector<Real> r, W, F;
+  std::vector<std::vector<Index>> found;  // build scratch: neighbours found, one per thread
 
   Index begin(Index i) const { return offset[i]; }
   Index end(Index i) const { return offset[i + 1]; }

@@ -21,7 +21,8 @@ void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
         const Real f2 = f * f;
         gradC += (ps.m[j] / ps.rho[j] * (1 + R * f2 * f2) * nl.F[k]) * nl.rij[k];
       }
-      d = -(sp.A * sp.h * ps.v[i].norm() * sp.dt) * gradC;
+      const Real speed = sp.speed > 0 ? sp.speed : ps.v[i].norm();
+      d = -(sp.A * sp.h * speed * sp.dt) * gradC;
       const Real len = d.norm();
       if (len > sp.max_shift) d *= sp.max_shift / len;
     }

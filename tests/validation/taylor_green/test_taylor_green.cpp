@@ -7,11 +7,11 @@
 // error and the L1 velocity error at t = 1 s.
 // Target (issue 6): decay rate within 5% and L1 error below 5% at 50 x 50 particles (published
 // SPH schemes with a background pressure or transport velocity reach this; Ramachandran & Puri,
-// Comput. Fluids 179, 2019). NOT MET: our WCSPH (no background pressure) decays 40-170% too
-// fast and ISPH stops with a density drift at t = 0.2 s; the target is measured by the benchmark
-// harness (tests/bench/speed_accuracy.py), not asserted here. What runs in the suite is the
-// regularity check at 25 x 25: the WCSPH run finishes and the mode amplitude falls
-// monotonically, and the errors against the target are printed.
+// Comput. Fluids 179, 2019). The WCSPH test asserts it: with delta+-SPH's shifting (the same
+// diffusion for every particle, Sun et al. 2017) the rate is within 0.1%; with Lind's form
+// (D proportional to |u_a|, zero at the vortex's stagnation points) it was 48% too fast.
+// ISPH still stops with a density drift at t = 0.2 s on this box (fully periodic, pinned
+// pressure): not asserted here, measured by tests/bench/speed_accuracy.py.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -91,9 +91,8 @@ ChannelRun runCase(const std::string& scheme, int n, Decay& d) {
   return run;
 }
 
-// The regularity check that runs in the suite (see the header for the target it misses).
-TEST(TaylorGreen, WcsphStaysRegularAt25x25) {
-  const int n = 25;
+TEST(TaylorGreen, WcsphDecayRateAndVelocityWithin5PercentAt50x50) {
+  const int n = 50;
   Decay d;
   const ChannelRun run = runCase("wcsph", n, d);
   ASSERT_EQ(run.summary.outcome, RunSummary::Outcome::finished)
@@ -114,7 +113,8 @@ TEST(TaylorGreen, WcsphStaysRegularAt25x25) {
     EXPECT_GT(num / den, 0) << "t = " << f.time;
     prev = num / den;
   }
-  EXPECT_GT(d.rate, 0);
+  EXPECT_LT(std::abs(d.rate_error), kRateTolerance);
+  EXPECT_LT(d.l1, kL1Tolerance);
 }
 
 }  // namespace

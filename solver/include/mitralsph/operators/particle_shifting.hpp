@@ -19,6 +19,7 @@ struct ShiftingParams {
   Real dt = 0;
   Real W_dx = 0;       // W at the particle spacing
   Real max_shift = 0;  // cap on |dr| (a fraction of the spacing) for robustness
+  Real speed = 0;      // > 0: D = A h speed dt for every particle instead of A h |u_a| dt
 };
 
 void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,

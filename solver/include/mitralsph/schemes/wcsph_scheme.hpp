@@ -14,10 +14,11 @@
 
 namespace mitralsph {
 
-// c0 of a scene: method.sound_speed when given, else 10 U_ref with U_ref the largest speed the
-// scene declares (inlets, moving walls, the initial velocity, the particles' speeds) and, for a
-// body force a, min(|a| H^2 / (8 nu), sqrt(|a| H)) (a viscous channel's centre-line speed, or
-// the inertial scale when viscosity does not bound it).
+// U_ref of a scene: the largest speed it declares (inlets, moving walls, the initial velocity,
+// the particles' speeds) and, for a body force a, min(|a| H^2 / (8 nu), sqrt(|a| H)) (a viscous
+// channel's centre-line speed, or the inertial scale when viscosity does not bound it).
+Real wcsphReferenceSpeed(const World& w);
+// c0 of a scene: method.sound_speed when given, else 10 U_ref.
 Real wcsphSoundSpeed(const World& w);
 
 class WcsphScheme {
@@ -34,6 +35,7 @@ class WcsphScheme {
  private:
   void boundaryState(World& w);
   Real c0_;
+  Real u_ref_;  // the shifting's speed: U_ref, or c0 / 10 where nothing declares a speed
   WcsphParams wp_;
   std::vector<Vec2> acc_, v_old_, shift_;
   std::vector<Real> drho_, rho_old_;

@@ -21,7 +21,9 @@ What it runs (timed runs are pinned with taskset to one core, or two for the 2-t
      PySPH's example defines it);
   2. throughput through `mitralsph_step_profile` on the Taylor-Green box (no walls) from 2,500
      to 40,000 particles, 1 and 2 threads: particle-steps/s, ISPH pressure iterations per solve,
-     bytes per particle (data structures, and peak resident memory);
+     bytes per particle (data structures, and peak resident memory); and the throughput
+     target's case, the Poiseuille start-up in a 40 x 400 periodic channel (18,400 particles)
+     through `mitralsph run`, 1 and 2 threads, with its error (long_channel.md);
   3. peers: PySPH's taylor_green example with --scheme edac at the same particle count and end
      time, one core, against our WCSPH and ISPH.
 Results: tests/bench/results/speed_accuracy.{json,csv}, tests/bench/results/peer_table.md, and
@@ -90,12 +92,12 @@ def womersley_amplitude():
                for y in np.linspace(0, L, 1001))
 
 
-def channel_scene(across, force, end, interval, scheme):
+def channel_scene(across, force, end, interval, scheme, length_dx=10):
     dx = L / across
     return {
         "fluid": {"density": RHO, "viscosity": NU * RHO},
         "body_force": force,
-        "domain": {"length": 10 * dx, "height": L,
+        "domain": {"length": length_dx * dx, "height": L,
                    "left": {"type": "periodic"}, "right": {"type": "periodic"},
                    "bottom": {"type": "wall", "velocity": 0.0},
                    "top": {"type": "wall", "velocity": 0.0}},
@@ -151,13 +153,13 @@ def timed(cmd, cpus, allow_fail=False):
     return out, wall, rss
 
 
-def run_solver(exe, scene, work, name, cpu):
+def run_solver(exe, scene, work, name, cpu, threads=1):
     scene_path = os.path.join(work, name + ".json")
     out_path = os.path.join(work, name + ".h5")
     with open(scene_path, "w") as f:
         json.dump(scene, f)
-    out, wall, err = timed([exe, "run", scene_path, "-o", out_path, "--threads", "1"], cpu,
-                           allow_fail=True)
+    out, wall, err = timed([exe, "run", scene_path, "-o", out_path, "--threads", str(threads)],
+                           cpu, allow_fail=True)
     if out is None:
         m = re.search(r'"message": "([^"]*)"', err)
         return None, {"failed": m.group(1) if m else err[-300:]}
@@ -276,6 +278,54 @@ def throughput(args, work):
                        r["bytes"]["per_particle_structures"], r["bytes"]["per_particle_peak_rss"],
                        r["pressure_iterations_mean"]), file=sys.stderr)
     return rows
+
+
+def long_channel(args, work):
+    """The throughput target's case (issue 6): the Poiseuille start-up in a periodic channel of
+    40 particles across and 400 along (16,000 fluid particles, 18,400 with the walls), as
+    DualSPHysics' 16,000-particle channel; full solver runs (output at the end only), 1 and 2
+    threads, with the L2 error of the profile at t = 0.1125 s."""
+    rows = []
+    for scheme in ("wcsph", "isph"):
+        for threads in args.threads:
+            sc = channel_scene(40, {"amplitude": [F_POIS, 0.0], "waveform": "constant"},
+                               T_POIS, T_POIS, scheme, length_dx=400)
+            name = "poiseuille_long_%s_%d" % (scheme, threads)
+            cpus = args.cpu if threads == 1 else args.cpus2
+            path, r = run_solver(args.exe, sc, work, name, cpus, threads)
+            row = {"case": "poiseuille_long", "scheme": scheme, "resolution": 40,
+                   "threads": threads}
+            row.update(r)
+            if path is not None:
+                t, x, v = list(frames(path))[-1]
+                row["error"] = math.sqrt(np.mean((v[:, 0] - poiseuille(x[:, 1], t)) ** 2)) / U_POIS
+                os.remove(path)
+                print("poiseuille 40x400 %-5s %d thread(s): %d particles %d steps %.2f s  "
+                      "%.3g p-steps/s (%.3g per core)  error %.4f%%" %
+                      (scheme, threads, r["particles"], r["steps"], r["wall_s"],
+                       r["particle_steps_per_s"], r["particle_steps_per_s"] / threads,
+                       100 * row["error"]), file=sys.stderr)
+            rows.append(row)
+    return rows
+
+
+def write_target_table(rows, machine, path):
+    lines = ["Poiseuille start-up, periodic channel 40 x 400 particles (16,000 fluid, 18,400 with "
+             "the walls), t = 0.1125 s, full solver runs (%s)." % machine, "",
+             "| scheme | threads | particles | steps | wall (s) | particle-steps/s | per core "
+             "| L2 error / u_max |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        if "failed" in r:
+            lines.append("| %s | %d | | | | failed: %s | | |" %
+                         (r["scheme"].upper(), r["threads"], r["failed"]))
+            continue
+        lines.append("| %s | %d | %d | %d | %.2f | %.3g | %.3g | %.3f%% |" %
+                     (r["scheme"].upper(), r["threads"], r["particles"], r["steps"], r["wall_s"],
+                      r["particle_steps_per_s"], r["particle_steps_per_s"] / r["threads"],
+                      100 * r["error"]))
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
 
 
 def pysph_available():
@@ -468,10 +518,12 @@ def main():
     with tempfile.TemporaryDirectory(prefix="mitralsph_speed_") as work:
         ladder = [] if args.skip_ladders else accuracy_ladders(args, work)
         prof = [] if args.skip_throughput else throughput(args, work)
+        channel = [] if args.skip_throughput else long_channel(args, work)
         table, note = peers(args, work, ladder) if ladder else (None, "no ladders run")
     result = {"machine": machine, "host": platform.node(),
               "date": time.strftime("%Y-%m-%d %H:%M:%S"), "quick": args.quick,
-              "ladders": ladder, "throughput": prof, "peers": table, "peer_note": note}
+              "ladders": ladder, "throughput": prof, "long_channel": channel, "peers": table,
+              "peer_note": note}
     with open(os.path.join(args.out, "speed_accuracy.json"), "w") as f:
         json.dump(result, f, indent=2)
     keys = ["case", "scheme", "resolution", "threads", "particles", "steps", "wall_s",
@@ -480,17 +532,19 @@ def main():
         w = csv.writer(f)
         w.writerow(keys + ["bytes_per_particle_structures", "bytes_per_particle_peak_rss",
                            "pressure_iterations_mean"])
-        for r in ladder:
+        for r in ladder + channel:
             w.writerow([r.get(k, "") for k in keys] + ["", "", ""])
         for r in prof:
             w.writerow([r.get(k, "") for k in keys] +
                        [r["bytes"]["per_particle_structures"], r["bytes"]["per_particle_peak_rss"],
                         r["pressure_iterations_mean"]])
     write_peer_table(table, note, os.path.join(args.out, "peer_table.md"))
+    if channel:
+        write_target_table(channel, machine, os.path.join(args.out, "long_channel.md"))
     if ladder or prof:
         p1, p2 = charts(ladder, prof, args.img, machine)
         print("wrote %s, %s" % (os.path.relpath(p1, ROOT), os.path.relpath(p2, ROOT)))
-    print("wrote tests/bench/results/speed_accuracy.{json,csv}, peer_table.md")
+    print("wrote tests/bench/results/speed_accuracy.{json,csv}, peer_table.md, long_channel.md")
 
 
 if __name__ == "__main__":

@@ -164,8 +164,13 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
     nnz += row_len[i];
   }
   outer_[n] = nnz;
-  A_ = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
-      n, n, nnz, outer_.data(), inner_.data(), values_.data());
+  n_ = n;
+}
+
+// A view of the assembled CSR arrays (no copy: BiCGSTAB binds it by reference and the ILU
+// makes its own column-major copy only when it factorises).
+Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> PressureSolver::matrix() const {
+  return {n_, n_, outer_[n_], outer_.data(), inner_.data(), values_.data()};
 }
 
 namespace {
@@ -203,6 +208,7 @@ class SharedIlu {
 PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
                                     const PressureInput& in, bool same_layout) {
   assemble(ps, nl, in);
+  const auto A = matrix();
   const Index n = ps.n_real;
   x_.resize(n);
   for (Index i = 0; i < n; ++i) x_[i] = ps.p[i];  // warm start
@@ -213,12 +219,12 @@ PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
   auto factorise = [&] {
     ilu_.setDroptol(1e-4);
     ilu_.setFillfactor(4);
-    ilu_.compute(A_);
+    ilu_.compute(A);
     have_preconditioner_ = true;
   };
   const bool fresh = !have_preconditioner_ || !same_layout;
   if (fresh) factorise();
-  solver.compute(A_);
+  solver.compute(A);
   Eigen::VectorXd xs = solver.solveWithGuess(b_, x_);
   bool refactorised = fresh;
   if (!fresh && (solver.info() != Eigen::Success ||
@@ -233,7 +239,7 @@ PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
   st.error = solver.error();
   st.converged = solver.info() == Eigen::Success && xs.allFinite();
   st.unknowns = n;
-  st.nonzeros = A_.nonZeros();
+  st.nonzeros = A.nonZeros();
   if (!st.converged) return st;
   if (pinned_) {
     double mean = 0;
@@ -249,8 +255,7 @@ PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
 
 std::size_t PressureSolver::memoryBytes() const {
   return outer_.capacity() * sizeof(int) + inner_.capacity() * sizeof(int) +
-         values_.capacity() * sizeof(double) + A_.nonZeros() * (sizeof(double) + sizeof(int)) +
-         3 * sizeof(double) * b_.size();
+         values_.capacity() * sizeof(double) + 3 * sizeof(double) * b_.size();
 }
 
 }  // namespace mitralsph

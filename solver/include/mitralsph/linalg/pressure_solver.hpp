@@ -64,6 +64,7 @@ class PressureSolver {
 
  private:
   void assemble(const ParticleSet& ps, const NeighborList& nl, const PressureInput& in);
+  Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> matrix() const;
 
   double tolerance_ = 1e-8;
   int fresh_iterations_ = 0;  // iterations right after the last factorisation
@@ -74,7 +75,7 @@ class PressureSolver {
   std::vector<int> inner_;
   std::vector<double> values_;
   Eigen::VectorXd b_, x_;
-  Eigen::SparseMatrix<double, Eigen::RowMajor> A_;
+  Index n_ = 0;  // unknowns of the last assembly
   bool pinned_ = false;
   double pin_source_ = 0;  // the pinned row's dropped source
 };

@@ -193,7 +193,9 @@ def tg_errors(fr):
     return {"decay_rate": float(rate), "decay_rate_error": float((rate - exact) / exact),
             "decay_rate_max_u": float(rate_max),
             "decay_rate_max_u_error": float((rate_max - exact) / exact), "l1_error": l1,
-            "error": abs(float((rate - exact) / exact))}
+            # The chart's error: the L1 error of |u| falls with resolution; the decay rate's
+            # error changes sign between resolutions (0.06% at 50^2, 0.59% at 100^2).
+            "error": l1}
 
 
 def accuracy_ladders(args, work):
@@ -425,14 +427,14 @@ def write_peer_table(table, note, path):
     print("\n".join(lines))
 
 
-def charts(ladder, prof, img_dir, machine):
+def charts(ladder, prof, img_dir, machine, channel=()):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     os.makedirs(img_dir, exist_ok=True)
     cases = [("poiseuille", "Poiseuille start-up (L2 / u_max)"),
              ("womersley", "Womersley (worst-phase L2 / amplitude)"),
-             ("taylor_green", "Taylor-Green Re 100 (|decay-rate error|)")]
+             ("taylor_green", "Taylor-Green Re 100 (L1 error of |u| at t = 1 s)")]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     for ax, (case, title) in zip(axes, cases):
         for scheme, style in (("isph", "o-"), ("wcsph", "s--")):
@@ -466,8 +468,17 @@ def charts(ladder, prof, img_dir, machine):
                                                            for r in rs], style,
                             label="%s, %d thread%s" % (scheme.upper(), threads,
                                                        "" if threads == 1 else "s"))
+    for scheme, color in (("wcsph", "C0"), ("isph", "C2")):
+        for threads, marker in ((1, "*"), (2, "P")):
+            rs = [r for r in channel if r["scheme"] == scheme and r["threads"] == threads
+                  and "failed" not in r]
+            if rs:
+                ax.plot([r["particles"] for r in rs], [r["particle_steps_per_s"] / 1e6 for r in rs],
+                        marker, color=color, ms=11,
+                        label="%s, %d thread%s, Poiseuille channel (full run)" %
+                        (scheme.upper(), threads, "" if threads == 1 else "s"))
     ax.axhline(1.3, color="k", lw=0.8, ls=":", label="issue 6 target, WCSPH per core")
-    ax.set_xlabel("particles (Taylor-Green box, fully periodic)")
+    ax.set_xlabel("particles (lines: Taylor-Green box, fully periodic, step only)")
     ax.set_ylabel("million particle-steps / s")
     ax.set_ylim(bottom=0)
     ax.grid(True, which="both", alpha=0.3)
@@ -542,7 +553,7 @@ def main():
     if channel:
         write_target_table(channel, machine, os.path.join(args.out, "long_channel.md"))
     if ladder or prof:
-        p1, p2 = charts(ladder, prof, args.img, machine)
+        p1, p2 = charts(ladder, prof, args.img, machine, channel)
         print("wrote %s, %s" % (os.path.relpath(p1, ROOT), os.path.relpath(p2, ROOT)))
     print("wrote tests/bench/results/speed_accuracy.{json,csv}, peer_table.md, long_channel.md")
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "mitralsph/boundaries/leaflet_guard.hpp"
+#include "mitralsph/core/grow.hpp"
 #include "mitralsph/operators/fluid_operators.hpp"
 
 namespace mitralsph {
@@ -18,8 +19,8 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   // Each row has at most one entry per neighbour plus its diagonal.
   outer_.assign(n + 1, 0);
   for (Index i = 0; i < n; ++i) outer_[i + 1] = outer_[i] + (nl.end(i) - nl.begin(i)) + 1;
-  inner_.resize(outer_[n]);
-  values_.resize(outer_[n]);
+  growTo(inner_, outer_[n]);
+  growTo(values_, outer_[n]);
   b_.resize(n);
   std::vector<int> row_len(n);
 

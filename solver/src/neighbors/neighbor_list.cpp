@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include "mitralsph/core/grow.hpp"
+
 namespace mitralsph {
 
 namespace {
@@ -48,11 +50,11 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
     {
       for (Index i = 0; i < n_query; ++i) out.offset[i + 1] += out.offset[i];
       const std::size_t np = out.offset[n_query];
-      out.j.resize(np);
-      out.rij.resize(np);
-      out.r.resize(np);
-      out.W.resize(np);
-      out.F.resize(np);
+      growTo(out.j, np);
+      growTo(out.rij, np);
+      growTo(out.r, np);
+      growTo(out.W, np);
+      growTo(out.F, np);
     }  // implicit barrier: every thread sees the offsets and the sized arrays
     Index k = out.offset[a];
     std::size_t q = 0;

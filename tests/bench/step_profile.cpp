@@ -48,8 +48,7 @@ double particleBytes(const ParticleSet& ps) {
 double neighbourBytes(const NeighborList& nl) {
   double found = 0;
   for (const auto& f : nl.found) found += bytes(f);
-  return bytes(nl.offset) + bytes(nl.j) + bytes(nl.rij) + bytes(nl.r) + bytes(nl.W) + bytes(nl.F) +
-         found;
+  return bytes(nl.offset) + bytes(nl.j) + bytes(nl.rij) + bytes(nl.W) + bytes(nl.F) + found;
 }
 
 }  // namespace

@@ -81,7 +81,6 @@ TEST_P(NeighborSearch, MatchesBruteForce) {
             EXPECT_TRUE(got.insert(j).second) << "duplicate neighbour " << j << " of " << i;
             const Vec2 d = x[i] - x[j];
             EXPECT_EQ(nl.rij[q], d) << i << "-" << j;
-            EXPECT_DOUBLE_EQ(nl.r[q], d.norm()) << i << "-" << j;
             EXPECT_DOUBLE_EQ(nl.W[q], k.W(d.norm())) << i << "-" << j;
             if (d.norm() > 0)
               EXPECT_NEAR(nl.F[q], k.dWdr(d.norm()) / d.norm(), 1e-12 * std::abs(nl.F[q]))
@@ -95,7 +94,8 @@ TEST_P(NeighborSearch, MatchesBruteForce) {
       kernel);
   // The duplicate pair is listed with r = 0.
   bool found = false;
-  for (Index q = nl.begin(10); q < nl.end(10); ++q) found |= nl.j[q] == 11 && nl.r[q] == 0;
+  for (Index q = nl.begin(10); q < nl.end(10); ++q)
+    found |= nl.j[q] == 11 && nl.rij[q].squaredNorm() == 0;
   EXPECT_TRUE(found);
 }
 
@@ -115,7 +115,7 @@ TEST(NeighborSearch, IsDeterministicAndReusesTheCellList) {
   buildNeighborList(x, 2000, 2000, kernel, cells, b);
   EXPECT_EQ(a.offset, b.offset);
   EXPECT_EQ(a.j, b.j);
-  EXPECT_EQ(a.r, b.r);
+  EXPECT_EQ(a.rij, b.rij);
 }
 
 TEST(NeighborSearch, IsolatedAndSinglePoints) {

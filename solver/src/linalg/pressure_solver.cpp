@@ -67,7 +67,7 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         if (in.shield && in.shield->isAcross(k)) continue;
         const Index j = nl.j[k];
-        const Real r2 = nl.r[k] * nl.r[k];
+        const Real r2 = nl.rij[k].squaredNorm();
         const Real rs = ps.rho[i] + ps.rho[j];
         const double kij = -8 * ps.m[j] * nl.F[k] * r2 / (rs * rs * (r2 + in.eta2));
         val[0] += kij;

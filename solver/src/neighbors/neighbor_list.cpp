@@ -52,7 +52,6 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
       const std::size_t np = out.offset[n_query];
       growTo(out.j, np);
       growTo(out.rij, np);
-      growTo(out.r, np);
       growTo(out.W, np);
       growTo(out.F, np);
     }  // implicit barrier: every thread sees the offsets and the sized arrays
@@ -66,7 +65,6 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
         const Real r = std::sqrt(d.squaredNorm());
         out.j[k] = j;
         out.rij[k] = d;
-        out.r[k] = r;
         pairValues(kernel, r, out.W[k], out.F[k]);
       }
     }
@@ -82,7 +80,6 @@ void refresh(const std::vector<Vec2>& x, Index n_query, const K& kernel, Neighbo
       const Vec2 d = xi - x[nl.j[k]];
       const Real r = d.norm();
       nl.rij[k] = d;
-      nl.r[k] = r;
       pairValues(kernel, r, nl.W[k], nl.F[k]);
     }
   }

@@ -22,7 +22,7 @@ std::vector<Vec2> fluidForceOnBodies(const ParticleSet& ps, const NeighborList& 
         const Real da = morrisFluidDistance(ps.x[i], ps.x[j], ps.wall_normal[j], ps.wall_depth[j]);
         du = morrisVelocityDifference(ps.v[i], ps.wall_velocity[j], da, ps.wall_depth[j], da_min);
       }
-      const Real r2 = nl.r[k] * nl.r[k], rs = ps.rho[i] + ps.rho[j];
+      const Real r2 = nl.rij[k].squaredNorm(), rs = ps.rho[i] + ps.rho[j];
       const Vec2 av = (8 * ps.m[j] * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * du;
       force[b] -= ps.m[i] * (ap + av);
     }

@@ -37,7 +37,7 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
         if (!isFluidPhase(ps.kind[j])) continue;
-        const Real r2 = nl.r[k] * nl.r[k];
+        const Real r2 = nl.rij[k].squaredNorm();
         const Real rs = rhoi + ps.rho[j];
         a += (4 * ps.m[j] * 2 * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * (ui - ps.v[j]);
       }
@@ -56,7 +56,7 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
         } else {
           du = ui - ps.v[j];
         }
-        const Real r2 = nl.r[k] * nl.r[k];
+        const Real r2 = nl.rij[k].squaredNorm();
         const Real rs = rhoi + ps.rho[j];
         // r_ab . grad W_ab = F_ab |r_ab|^2
         a += (4 * ps.m[j] * 2 * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * du;

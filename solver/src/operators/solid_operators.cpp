@@ -80,7 +80,7 @@ void computeStressDivergence(const ParticleSet& ps, const NeighborList& nl,
       if (as.alpha > 0) {
         const Real vr = (ps.v[i] - ps.v[j]).dot(nl.rij[k]);
         if (vr < 0) {
-          const Real mu = as.h * vr / (nl.r[k] * nl.r[k] + 0.01 * as.h * as.h);
+          const Real mu = as.h * vr / (nl.rij[k].squaredNorm() + 0.01 * as.h * as.h);
           pair += (as.alpha * as.c * mu / (0.5 * (ps.rho[i] + ps.rho[j]))) * Mat2::Identity();
         }
       }

@@ -56,7 +56,7 @@ void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const Wcsp
     Real div = 0, diff = 0;
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.j[k];
-      const Real F = nl.F[k], r = nl.r[k];
+      const Real F = nl.F[k];
       const Vec2 rij = nl.rij[k];
       const Real inv_rhoj = 1 / rho[j], rhoj = rho[j], Vj = m[j] * inv_rhoj;
       Vec2 du, duc;
@@ -68,7 +68,7 @@ void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const Wcsp
         du = duc = ui - v[j];
         if (isFluidPhase(kind[j])) diff += (rhoi - rhoj) * F * Vj;
       }
-      const Real r2 = r * r, rs = rhoi + rhoj;
+      const Real r2 = rij.squaredNorm(), rs = rhoi + rhoj;
       a -= (m[j] * (pi + p[j] * inv_rhoj * inv_rhoj) * F) * rij;
       a += (m[j] * visc * F * r2 / (rs * rs * (r2 + eta2))) * du;
       div += Vj * F * duc.dot(rij);

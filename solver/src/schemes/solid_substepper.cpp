@@ -70,7 +70,7 @@ void SolidSubstepper::buildPairs(const World& w) {
     nl_.offset[i + 1] = static_cast<Index>(nl_.j.size());
   }
   const std::size_t np = nl_.j.size();
-  nl_.rij.resize(np), nl_.r.resize(np), nl_.W.resize(np), nl_.F.resize(np);
+  nl_.rij.resize(np), nl_.W.resize(np), nl_.F.resize(np);
 }
 
 void SolidSubstepper::refreshPairs(const World& w) {
@@ -82,7 +82,6 @@ void SolidSubstepper::refreshPairs(const World& w) {
             const Vec2 d = ps.x[i] - ps.x[nl_.j[p]];
             const Real r = d.norm();
             nl_.rij[p] = d;
-            nl_.r[p] = r;
             nl_.W[p] = k.W(r);
             nl_.F[p] = r > 0 ? k.dWdr(r) / r : 0;
           }

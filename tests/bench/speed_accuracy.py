@@ -59,12 +59,13 @@ F0_WOM, T_WOM = 2e-3, 0.1
 TG_U, TG_NU, TG_END = 1.0, 0.01, 1.0
 
 
-def poiseuille(y, t, terms=200):
-    u = F_POIS / (2 * NU) * y * (L - y)
+def poiseuille(y, t, terms=200, gap=L, nu=NU, force=F_POIS):
+    """Start-up of plane Poiseuille flow between walls at y = 0 and y = gap (Morris et al. 1997)."""
+    u = force / (2 * nu) * y * (gap - y)
     for n in range(terms):
         k = 2 * n + 1
-        u = u - (4 * F_POIS * L * L / (NU * math.pi ** 3 * k ** 3) * np.sin(k * math.pi * y / L)
-                 * math.exp(-k * k * math.pi ** 2 * NU * t / (L * L)))
+        u = u - (4 * force * gap * gap / (nu * math.pi ** 3 * k ** 3) * np.sin(k * math.pi * y / gap)
+                 * math.exp(-k * k * math.pi ** 2 * nu * t / (gap * gap)))
     return u
 
 
@@ -360,6 +361,82 @@ def run_pysph(args, work, nx, tf):
             "decay_rate_max_u_error": float((rate - exact) / exact), "l1_error": float(l1[-1])}
 
 
+# PySPH's own Poiseuille example (pysph.examples.poiseuille, the transport-velocity scheme of
+# Adami et al. 2013, its only scheme there): gap 1, length 0.4, dx = 1/60 (fixed in the
+# example), nu = 0.01, rho = 1, Re = 0.0125 so u_max = 1.25e-4 and f = 1e-5. We run the same
+# channel and compare both with the start-up series at the same time.
+PP_GAP, PP_LEN, PP_DX, PP_NU, PP_UMAX = 1.0, 0.4, 1.0 / 60, 0.01, 1.25e-4
+PP_F = PP_UMAX * 2 * PP_NU / (0.5 * PP_GAP) ** 2
+PP_END = 10.0
+
+
+def run_pysph_poiseuille(args, work):
+    out_dir = os.path.join(work, "pysph_poiseuille")
+    cmd = ["/usr/bin/python3", "-m", "pysph.examples.poiseuille", "--tf", str(PP_END),
+           "-d", out_dir]
+    out, wall, _ = timed(cmd, args.cpu)
+    log = open(os.path.join(out_dir, "poiseuille.log")).read()
+    m = re.search(r"Run took: ([\d.]+) secs", log)
+    run_s = float(m.group(1)) if m else wall
+    files = [f for f in os.listdir(out_dir) if re.match(r"poiseuille_\d+\.(hdf5|npz)$", f)]
+    last_step = max(int(re.search(r"_(\d+)\.", f).group(1)) for f in files)
+    res = np.load(os.path.join(out_dir, "results.npz"))
+    t = float(res["t"][-1])
+    y, u = res["y"], res["u"]
+    err = math.sqrt(np.mean((u - poiseuille(y, t, gap=PP_GAP, nu=PP_NU, force=PP_F)) ** 2))
+    n_fluid = len(y)
+    return {"code": "PySPH %s TVF" % pysph_version(), "particles": n_fluid, "steps": last_step,
+            "time": t, "wall_s": run_s, "particle_steps_per_s": n_fluid * last_step / run_s,
+            "error": err / PP_UMAX}
+
+
+def our_poiseuille_peer(args, work, scheme):
+    sc = {
+        "fluid": {"density": 1.0, "viscosity": PP_NU},
+        "body_force": {"amplitude": [PP_F, 0.0], "waveform": "constant"},
+        "domain": {"length": PP_LEN, "height": PP_GAP,
+                   "left": {"type": "periodic"}, "right": {"type": "periodic"},
+                   "bottom": {"type": "wall", "velocity": 0.0},
+                   "top": {"type": "wall", "velocity": 0.0}},
+        "bodies": [], "resolution": {"dx": PP_DX},
+        "time": {"end": PP_END, "output_interval": PP_END},
+        "method": {"scheme": scheme},
+    }
+    path, r = run_solver(args.exe, sc, work, "peer_poiseuille_" + scheme, args.cpu)
+    row = {"code": "MitralSPH " + scheme.upper()}
+    if path is None:
+        row.update(r)
+        return row
+    t, x, v = list(frames(path))[-1]
+    err = math.sqrt(np.mean((v[:, 0] - poiseuille(x[:, 1], t, gap=PP_GAP, nu=PP_NU,
+                                                    force=PP_F)) ** 2))
+    os.remove(path)
+    row.update(r)
+    # particles: the fluid only, as PySPH's count (the summary counts walls too)
+    row.update({"particles": len(x), "time": t, "error": err / PP_UMAX,
+                "particle_steps_per_s": r["particle_steps_per_s"] * len(x) / r["particles"]})
+    return row
+
+
+def write_poiseuille_peer_table(rows, path):
+    lines = ["Poiseuille start-up on PySPH's own example channel (gap 1, length 0.4, dx = 1/60, "
+             "nu = 0.01, u_max = 1.25e-4), t = 0 to %g s, one core; error: L2 of u(y) against the "
+             "start-up series at the end, / u_max; particles and particle-steps count the fluid "
+             "only." % PP_END, "",
+             "| code / scheme | fluid particles | steps | wall (s) | particle-steps/s per core "
+             "| L2 error / u_max |", "|---|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        if "failed" in r:
+            lines.append("| %s | | | | | failed: %s |" % (r["code"], r["failed"]))
+            continue
+        lines.append("| %s | %d | %d | %.2f | %.3g | %.3f%% |" %
+                     (r["code"], r["particles"], r["steps"], r["wall_s"],
+                      r["particle_steps_per_s"], 100 * r["error"]))
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
 def pysph_version():
     try:
         out = subprocess.run(["/usr/bin/python3", "-c", "import pysph; print(pysph.__version__)"],
@@ -401,6 +478,15 @@ def peers(args, work, ladder_rows):
                           "decay_rate_max_u_error": r["decay_rate_max_u_error"],
                           "l1_error": r["l1_error"]})
     return table, None
+
+
+def poiseuille_peers(args, work):
+    if args.no_pysph or not pysph_available():
+        return []
+    rows = [run_pysph_poiseuille(args, work)]
+    for scheme in ("wcsph", "isph"):
+        rows.append(our_poiseuille_peer(args, work, scheme))
+    return rows
 
 
 def write_peer_table(table, note, path):
@@ -518,6 +604,8 @@ def main():
                     help="thread counts of the throughput runs")
     ap.add_argument("--skip-ladders", action="store_true")
     ap.add_argument("--skip-throughput", action="store_true")
+    ap.add_argument("--only-poiseuille-peers", action="store_true",
+                    help="run only the Poiseuille peer table (PySPH's own channel)")
     args = ap.parse_args()
     for exe in (args.exe, args.profile_exe):
         if not os.access(exe, os.X_OK):
@@ -526,15 +614,23 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     machine = machine_line()
     print("machine: " + machine, file=sys.stderr)
+    if args.only_poiseuille_peers:
+        with tempfile.TemporaryDirectory(prefix="mitralsph_speed_") as work:
+            rows = poiseuille_peers(args, work)
+        if not rows:
+            sys.exit("PySPH not found: needs Debian's python3-pysph, run with /usr/bin/python3")
+        write_poiseuille_peer_table(rows, os.path.join(args.out, "peer_poiseuille.md"))
+        return
     with tempfile.TemporaryDirectory(prefix="mitralsph_speed_") as work:
         ladder = [] if args.skip_ladders else accuracy_ladders(args, work)
         prof = [] if args.skip_throughput else throughput(args, work)
         channel = [] if args.skip_throughput else long_channel(args, work)
         table, note = peers(args, work, ladder) if ladder else (None, "no ladders run")
+        pois_peers = poiseuille_peers(args, work)
     result = {"machine": machine, "host": platform.node(),
               "date": time.strftime("%Y-%m-%d %H:%M:%S"), "quick": args.quick,
               "ladders": ladder, "throughput": prof, "long_channel": channel, "peers": table,
-              "peer_note": note}
+              "peer_note": note, "poiseuille_peers": pois_peers}
     with open(os.path.join(args.out, "speed_accuracy.json"), "w") as f:
         json.dump(result, f, indent=2)
     keys = ["case", "scheme", "resolution", "threads", "particles", "steps", "wall_s",
@@ -550,6 +646,8 @@ def main():
                        [r["bytes"]["per_particle_structures"], r["bytes"]["per_particle_peak_rss"],
                         r["pressure_iterations_mean"]])
     write_peer_table(table, note, os.path.join(args.out, "peer_table.md"))
+    if pois_peers:
+        write_poiseuille_peer_table(pois_peers, os.path.join(args.out, "peer_poiseuille.md"))
     if channel:
         write_target_table(channel, machine, os.path.join(args.out, "long_channel.md"))
     if ladder or prof:

@@ -340,19 +340,26 @@ def pysph_available():
         return False
 
 
+def run_pysph_example(args, out_dir, example, options):
+    """Runs pysph.examples.EXAMPLE on one core; returns the run time its log reports (or the
+    wall time), the wall time, its last step (from the output files' names) and the
+    results.npz its own post-processing writes."""
+    cmd = ["/usr/bin/python3", "-m", "pysph.examples." + example] + options + ["-d", out_dir]
+    _, wall, _ = timed(cmd, args.cpu)
+    log = open(os.path.join(out_dir, example + ".log")).read()
+    m = re.search(r"Run took: ([\d.]+) secs", log)
+    run_s = float(m.group(1)) if m else wall
+    files = [f for f in os.listdir(out_dir) if re.match(example + r"_\d+\.(hdf5|npz)$", f)]
+    last_step = max(int(re.search(r"_(\d+)\.", f).group(1)) for f in files)
+    return run_s, wall, last_step, np.load(os.path.join(out_dir, "results.npz"))
+
+
 def run_pysph(args, work, nx, tf):
     """PySPH's taylor_green example, EDAC scheme, one core; its own post-processing writes
     results.npz (t, decay = max |u|, l1) that we read, and its log gives the run time."""
-    out_dir = os.path.join(work, "pysph_tg_%d" % nx)
-    cmd = ["/usr/bin/python3", "-m", "pysph.examples.taylor_green", "--scheme", "edac",
-           "--nx", str(nx), "--tf", str(tf), "-d", out_dir]
-    out, wall, _ = timed(cmd, args.cpu)
-    log = open(os.path.join(out_dir, "taylor_green.log")).read()
-    m = re.search(r"Run took: ([\d.]+) secs", log)
-    run_s = float(m.group(1)) if m else wall
-    files = [f for f in os.listdir(out_dir) if re.match(r"taylor_green_\d+\.(hdf5|npz)$", f)]
-    last_step = max(int(re.search(r"_(\d+)\.", f).group(1)) for f in files)
-    res = np.load(os.path.join(out_dir, "results.npz"))
+    run_s, wall, last_step, res = run_pysph_example(
+        args, os.path.join(work, "pysph_tg_%d" % nx), "taylor_green",
+        ["--scheme", "edac", "--nx", str(nx), "--tf", str(tf)])
     t, decay, l1 = res["t"], res["decay"], res["l1"]
     exact = 8 * math.pi ** 2 * TG_NU
     rate = -np.polyfit(t, np.log(decay), 1)[0]
@@ -371,16 +378,8 @@ PP_END = 10.0
 
 
 def run_pysph_poiseuille(args, work):
-    out_dir = os.path.join(work, "pysph_poiseuille")
-    cmd = ["/usr/bin/python3", "-m", "pysph.examples.poiseuille", "--tf", str(PP_END),
-           "-d", out_dir]
-    out, wall, _ = timed(cmd, args.cpu)
-    log = open(os.path.join(out_dir, "poiseuille.log")).read()
-    m = re.search(r"Run took: ([\d.]+) secs", log)
-    run_s = float(m.group(1)) if m else wall
-    files = [f for f in os.listdir(out_dir) if re.match(r"poiseuille_\d+\.(hdf5|npz)$", f)]
-    last_step = max(int(re.search(r"_(\d+)\.", f).group(1)) for f in files)
-    res = np.load(os.path.join(out_dir, "results.npz"))
+    run_s, wall, last_step, res = run_pysph_example(
+        args, os.path.join(work, "pysph_poiseuille"), "poiseuille", ["--tf", str(PP_END)])
     t = float(res["t"][-1])
     y, u = res["y"], res["u"]
     err = math.sqrt(np.mean((u - poiseuille(y, t, gap=PP_GAP, nu=PP_NU, force=PP_F)) ** 2))

@@ -1,8 +1,8 @@
 #pragma once
 // One neighbour list per step, shared by every operator, with pair quantities cached once:
 // r_ij = x_i - x_j, W_ij and F_ij = (dW/dr)/r, so grad_i W_ij = F_ij r_ij (Eq. 15). |r_ij| is
-// not kept: every operator needs only |r_ij|^2 = r_ij . r_ij, and the pair arrays are what a
-// step's memory traffic is made of (36 bytes per pair instead of 44).
+// not kept: every operator needs only |r_ij|^2 = r_ij . r_ij, and the pair arrays are most of
+// a run's memory (36 bytes per pair instead of 44).
 #include <vector>
 
 #include "mitralsph/core/types.hpp"

@@ -93,12 +93,12 @@ def womersley_amplitude():
                for y in np.linspace(0, L, 1001))
 
 
-def channel_scene(across, force, end, interval, scheme, length_dx=10):
-    dx = L / across
+def channel_scene(across, force, end, interval, scheme, length_dx=10, gap=L, nu=NU, rho=RHO):
+    dx = gap / across
     return {
-        "fluid": {"density": RHO, "viscosity": NU * RHO},
+        "fluid": {"density": rho, "viscosity": nu * rho},
         "body_force": force,
-        "domain": {"length": length_dx * dx, "height": L,
+        "domain": {"length": length_dx * dx, "height": gap,
                    "left": {"type": "periodic"}, "right": {"type": "periodic"},
                    "bottom": {"type": "wall", "velocity": 0.0},
                    "top": {"type": "wall", "velocity": 0.0}},
@@ -390,17 +390,10 @@ def run_pysph_poiseuille(args, work):
 
 
 def our_poiseuille_peer(args, work, scheme):
-    sc = {
-        "fluid": {"density": 1.0, "viscosity": PP_NU},
-        "body_force": {"amplitude": [PP_F, 0.0], "waveform": "constant"},
-        "domain": {"length": PP_LEN, "height": PP_GAP,
-                   "left": {"type": "periodic"}, "right": {"type": "periodic"},
-                   "bottom": {"type": "wall", "velocity": 0.0},
-                   "top": {"type": "wall", "velocity": 0.0}},
-        "bodies": [], "resolution": {"dx": PP_DX},
-        "time": {"end": PP_END, "output_interval": PP_END},
-        "method": {"scheme": scheme},
-    }
+    across = round(PP_GAP / PP_DX)
+    sc = channel_scene(across, {"amplitude": [PP_F, 0.0], "waveform": "constant"}, PP_END,
+                       PP_END, scheme, length_dx=round(PP_LEN / PP_DX), gap=PP_GAP, nu=PP_NU,
+                       rho=1.0)
     path, r = run_solver(args.exe, sc, work, "peer_poiseuille_" + scheme, args.cpu)
     row = {"code": "MitralSPH " + scheme.upper()}
     if path is None:

@@ -67,7 +67,8 @@ TEST(FluidShield, MarksExactlyThePairsThatReachThroughTheLeaflet) {
   for (Index i = 0; i < s.ps.n_real; ++i)
     for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
       const Index j = s.nl.j[k];
-      const bool both_fluid = s.ps.kind[i] == Kind::fluid && s.ps.kind[j] == Kind::fluid;
+      // A fluid particle and a fluid or elastic one on the other side of the mid-surface.
+      const bool with_fluid = s.ps.kind[i] == Kind::fluid || s.ps.kind[j] == Kind::fluid;
       const bool opposite = s.ps.x[i].x() * s.ps.x[j].x() < 0;
       // Pairs reaching around the tip (both above y = 10 dx) do not exist here: every fluid
       // particle projects onto the surface's interior or its ends at y = 0.125 / 9.875 dx.
@@ -75,10 +76,11 @@ TEST(FluidShield, MarksExactlyThePairsThatReachThroughTheLeaflet) {
                           s.ps.x[j].y() > 0.2 * kDx && s.ps.x[j].y() < 9.8 * kDx;
       if (!inside) continue;
       if (shield.isAcross(k)) ++across;
-      if (shield.isAcross(k) != (both_fluid && opposite)) ++wrong;
+      if (shield.isAcross(k) != (with_fluid && opposite)) ++wrong;
     }
   EXPECT_GT(across, 0);
-  EXPECT_EQ(wrong, 0) << "pairs marked wrongly: a fluid pair across, or any pair with the solid";
+  EXPECT_EQ(wrong, 0) << "pairs marked wrongly: a fluid pair or a fluid-solid pair across, or "
+                         "a pair on one side, or a solid-solid pair";
   // The two particles facing each other 1.5 dx apart are a pair, marked both ways.
   bool found = false;
   for (Index k = s.nl.begin(s.left); k < s.nl.end(s.left); ++k)
@@ -119,9 +121,41 @@ TEST(FluidShield, TheFluidSeesTheBodyMovingThroughThePairsAcrossIt) {
   computePressureAcceleration(s.ps, s.nl, Method::PressureGradient::difference, a_plain);
   computePressureAcceleration(s.ps, s.nl, Method::PressureGradient::difference, a_shielded,
                               &shield);
-  // Without the shield the right particle is pushed away by the left fluid's pressure
-  // through the leaflet; with it only the leaflet's own particles push it.
-  EXPECT_GT(a_plain[s.right].x(), a_shielded[s.right].x());
+  // Without the shield the right particle is pushed away by the pressure of the left fluid
+  // and of the leaflet's left half through the leaflet; with it everything it sees is at its
+  // own side's pressure, 0: no force.
+  EXPECT_GT(a_plain[s.right].x(), 0);
+  EXPECT_NEAR(a_shielded[s.right].x(), 0, 1e-12);
+  EXPECT_NEAR(a_shielded[s.left].x(), 0, 1e-12);
+}
+
+TEST(FluidShield, TheMidSurfaceGoesOnIntoTheWallBelowTheRoot) {
+  // Wall particles under the root and fluid below the first column take the side of the
+  // surface's continuation (the pressure equation's extrapolation rows use it); the crossing
+  // count's sides leave them undefined.
+  Scene s = buildScene(Vec2::Zero());
+  ParticleId id = 10000;
+  const Index wl = s.ps.add(Kind::wall, Vec2(-0.5 * kDx, -0.5 * kDx), Vec2::Zero(),
+                            kRho * kDx * kDx, kRho, id++);
+  const Index wr =
+      s.ps.add(Kind::wall, Vec2(0.5 * kDx, -0.5 * kDx), Vec2::Zero(), kRho * kDx * kDx, kRho, id++);
+  const Index on =
+      s.ps.add(Kind::wall, Vec2(0, -1.5 * kDx), Vec2::Zero(), kRho * kDx * kDx, kRho, id++);
+  const Index n = s.ps.n_real;
+  s.solid.S.resize(n), s.solid.x0.resize(n), s.solid.clamped.resize(n, 0);
+  s.solid.v_end.resize(n), s.solid.column.resize(n, -1);
+  const auto surfaces = buildMidSurfaces(s.ps, s.solid);
+  std::vector<signed char> plain, rooted;
+  sideOfSurfaces(s.ps, surfaces, 2 * kH, plain);
+  sideOfSurfacesWithRoot(s.ps, surfaces, 2 * kH, rooted);
+  EXPECT_EQ(plain[wl], 0);
+  EXPECT_EQ(rooted[wl], 1);  // left of a surface running +y
+  EXPECT_EQ(rooted[wr], -1);
+  EXPECT_EQ(rooted[on], 0);  // on the continuation itself
+  EXPECT_EQ(rooted[s.left], plain[s.left]);
+  EXPECT_EQ(rooted[s.right], plain[s.right]);
+  EXPECT_EQ(plain[s.left], 1);
+  EXPECT_EQ(plain[s.right], -1);
 }
 
 }  // namespace

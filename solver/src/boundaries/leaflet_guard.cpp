@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace mitralsph {
@@ -43,14 +44,15 @@ std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState
 
 namespace {
 
-// Side of each real fluid particle, and where its nearest surface point is.
+// Side of each real fluid particle (every real particle with `with_root`, the surface then
+// going on beyond its root), and where its nearest surface point is.
 void locate(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real reach,
             std::vector<signed char>& side, std::vector<int>* surf, std::vector<int>* seg,
-            std::vector<Real>* at) {
+            std::vector<Real>* at, bool with_root = false) {
   side.assign(ps.n_real, 0);
   if (surf) surf->assign(ps.n_real, -1), seg->assign(ps.n_real, -1), at->assign(ps.n_real, 0);
   for (Index i = 0; i < ps.n_real; ++i) {
-    if (ps.kind[i] != Kind::fluid) continue;
+    if (!with_root && ps.kind[i] != Kind::fluid) continue;
     const Vec2 x = ps.x[i];
     Real best = reach;
     for (std::size_t si = 0; si < surfaces.size(); ++si) {
@@ -61,13 +63,15 @@ void locate(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real
       const std::size_t m = s.points.size() - 1;
       for (std::size_t k = 0; k < m; ++k) {
         const Vec2 a = s.points[k], d = s.points[k + 1] - a;
-        const Real t = std::clamp((x - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        const Real lo = with_root && k == 0 ? -std::numeric_limits<Real>::infinity() : 0.0;
+        const Real t = std::clamp((x - a).dot(d) / d.squaredNorm(), lo, 1.0);
         const Real dist = (x - a - t * d).norm();
         if (dist >= best) continue;
         best = dist;
         // Beyond the root or the tip the side is not defined: the fluid flows around the tip.
-        const bool end = (k == 0 && t <= 0) || (k + 1 == m && t >= 1);
-        side[i] = end ? 0 : (cross(d, x - a) > 0 ? 1 : -1);
+        const bool end = (k == 0 && t <= 0 && !with_root) || (k + 1 == m && t >= 1);
+        const Real c = cross(d, x - a) / d.norm();
+        side[i] = end || (with_root && std::abs(c) < 1e-3 * reach) ? 0 : (c > 0 ? 1 : -1);
         if (surf) (*surf)[i] = static_cast<int>(si), (*seg)[i] = static_cast<int>(k), (*at)[i] = t;
       }
     }
@@ -81,18 +85,35 @@ void sideOfSurfaces(const ParticleSet& ps, const std::vector<MidSurface>& surfac
   locate(ps, surfaces, reach, side, nullptr, nullptr, nullptr);
 }
 
+void sideOfSurfacesWithRoot(const ParticleSet& ps, const std::vector<MidSurface>& surfaces,
+                            Real reach, std::vector<signed char>& side) {
+  locate(ps, surfaces, reach, side, nullptr, nullptr, nullptr, true);
+}
+
 void shieldAcrossSurfaces(const ParticleSet& ps, const NeighborList& nl,
                           const std::vector<MidSurface>& surfaces, Real reach,
                           FluidShield& shield) {
   std::vector<signed char> side;
+  std::vector<signed char>& other = shield.side;
   locate(ps, surfaces, reach, side, &shield.surface, &shield.segment, &shield.at);
+  locate(ps, surfaces, reach, other, nullptr, nullptr, nullptr, true);
   shield.across.assign(nl.pairs(), 0);
-  for (Index i = 0; i < ps.n_real; ++i) {
-    if (side[i] == 0) continue;
+  const Index n = ps.n_real;
+  for (Index i = 0; i < n; ++i) {
+    const bool fluid = ps.kind[i] == Kind::fluid;
+    if (fluid ? side[i] == 0 : (ps.kind[i] != Kind::elastic || other[i] == 0)) continue;
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.j[k];  // images (j >= n_real) lie beyond a domain side, not a body
-      if (j < ps.n_real && side[j] == -side[i] && shield.surface[j] == shield.surface[i])
-        shield.across[k] = 1;
+      if (j >= n) continue;
+      if (fluid && ps.kind[j] == Kind::fluid) {
+        shield.across[k] = side[j] == -side[i] && shield.surface[j] == shield.surface[i];
+      } else if (fluid && (ps.kind[j] == Kind::elastic || ps.kind[j] == Kind::wall)) {
+        // The body's far half and the wall under its root's far side: their pressure is the
+        // far side's.
+        shield.across[k] = other[j] == -side[i];
+      } else if (!fluid && ps.kind[j] == Kind::fluid) {
+        shield.across[k] = side[j] == -other[i];  // an elastic particle and far-side fluid
+      }
     }
   }
 }
@@ -117,6 +138,10 @@ void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
     }
   shield.v.assign(ps.n_real, Vec2::Zero());
   for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] == Kind::elastic) {
+      shield.v[i] = u[i];  // an elastic particle is the body: the far fluid sees it move
+      continue;
+    }
     const int si = shield.surface[i], k = shield.segment[i];
     if (si < 0) continue;
     const Real t = shield.at[i];

@@ -90,7 +90,8 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
         const Index j = nl.j[k];
         if (!(isFluidPhase(ps.kind[j]) || ps.kind[j] == Kind::elastic) || ps.owner[j] == i)
           continue;
-        if (in.clamped && (*in.clamped)[ps.owner[j]]) continue;  // wall-like itself
+        if (in.clamped && (*in.clamped)[ps.owner[j]]) continue;               // wall-like itself
+        if (in.side && j < n && (*in.side)[i] * (*in.side)[j] < 0) continue;  // across a body
         // Weighted by mass relative to the wall particle's (the fluid's): 1 on the fluid's
         // lattice, so the average stays a volume average where an elastic body's finer
         // lattice (or a cut-cell fluid particle) is among the neighbours.

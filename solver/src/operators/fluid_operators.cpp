@@ -36,7 +36,7 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
       const Real rhoi = ps.rho[i];
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
-        if (!isFluidPhase(ps.kind[j])) continue;
+        if (!isFluidPhase(ps.kind[j]) || (shield && shield->isAcross(k))) continue;
         const Real r2 = nl.rij[k].squaredNorm();
         const Real rs = rhoi + ps.rho[j];
         a += (4 * ps.m[j] * 2 * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * (ui - ps.v[j]);

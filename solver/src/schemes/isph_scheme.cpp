@@ -175,7 +175,7 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   in.remove_source_mean = !w.open.empty();
   if (solid_) in.rest_density = &rest_;
   in.shield = shield;
-  if (solid_) in.clamped = &w.solid.clamped;
+  if (solid_) in.clamped = &w.solid.clamped, in.side = &shield_.side;
   report.pressure = pressure_.solve(ps, nl, in, w.layout_unchanged || again);
   if (!report.pressure.converged) return false;
 

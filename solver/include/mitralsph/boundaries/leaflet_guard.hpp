@@ -35,6 +35,15 @@ std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState
 void sideOfSurfaces(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real reach,
                     std::vector<signed char>& side);
 
+// Side of every real particle near a thin body, whatever its kind, for the pressure
+// equation's extrapolation rows: like sideOfSurfaces, and beyond the root the surface goes on
+// along its first segment's direction into the clamp and the wall below it (the root stands
+// on a wall: the wall's and the clamp's particles on each side of it take their pressure from
+// the fluid on their own side only). 0 for particles on the surface itself (within 1e-3 of
+// the reach) and beyond the tip.
+void sideOfSurfacesWithRoot(const ParticleSet& ps, const std::vector<MidSurface>& surfaces,
+                            Real reach, std::vector<signed char>& side);
+
 // The thin body as a wall for the fluid pairs that reach through it. A fluid pair (i, j)
 // whose particles lie on opposite sides of a mid-surface is `across`: j's position still
 // fills i's kernel support (the summation density and the shifting count it, as they count
@@ -43,18 +52,25 @@ void sideOfSurfaces(const ParticleSet& ps, const std::vector<MidSurface>& surfac
 // no slip), its pressure is i's own (the pressure equation and the pressure gradient see no
 // jump through the body: dp/dn = 0 on each side, as at a wall). Without this the projection
 // connects the two sides through the body, and the pressure jump that should bend the
-// leaflet leaks through it while fluid is pushed across.
+// leaflet leaks through it while fluid is pushed across. The same holds between a fluid
+// particle and the body's own particles of its far half, or the wall particles under the
+// far side of its root (sideOfSurfacesWithRoot): their pressure is the far side's, and in the
+// pressure gradient it pushed the fluid behind the leaflet's lower part away faster than the
+// clamped leaflet could follow (the fluid's density there fell by 10% within 0.035 s at
+// 0.667 mm; 3.3% with these pairs shielded). So these pairs are `across` too; an elastic
+// particle's own shield velocity is its velocity (the body moves with itself).
 struct FluidShield {
   std::vector<unsigned char> across;  // per neighbour-list pair
   std::vector<int> surface, segment;  // per real particle: nearest surface, segment (-1: none)
   std::vector<Real> at;               // position along that segment, 0..1
   std::vector<Vec2> v;                // per real particle: the body's velocity there
+  std::vector<signed char> side;      // per real particle: sideOfSurfacesWithRoot
   bool active() const { return !across.empty(); }
   bool isAcross(Index k) const { return !across.empty() && across[k]; }
 };
 
-// Marks the pairs of `nl` that reach through a mid-surface (both particles real fluid
-// within `reach` of its interior, on opposite sides).
+// Marks the pairs of `nl` that reach through a mid-surface: both real, on opposite sides, a
+// fluid particle within `reach` of its interior and a fluid, elastic or wall particle.
 void shieldAcrossSurfaces(const ParticleSet& ps, const NeighborList& nl,
                           const std::vector<MidSurface>& surfaces, Real reach, FluidShield& shield);
 

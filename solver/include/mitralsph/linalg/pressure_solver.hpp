@@ -43,6 +43,13 @@ struct PressureInput {
   // Per real particle, nonzero where an elastic particle is clamped: it never moves, so the
   // pressure gradient cannot correct its velocity; it takes a wall's extrapolation row.
   const std::vector<char>* clamped = nullptr;
+  // Per real particle near a thin body: its side of the body's mid-surface (continued into
+  // the clamp and the wall below the root; sideOfSurfacesWithRoot). An extrapolation row
+  // takes only the real particles on its own side: without this the clamp's and the wall's
+  // particles under the leaflet's root averaged the pressure of both sides, and the
+  // upstream side's pressure pushed the fluid behind the root away from it (a 10% density
+  // void at t = 0.03 s in the paper's case at 0.667 mm).
+  const std::vector<signed char>* side = nullptr;
 };
 
 struct PressureStats {

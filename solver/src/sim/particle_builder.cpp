@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "mitralsph/boundaries/side_frame.hpp"
 
@@ -75,6 +76,50 @@ CellShare fluidShareOfCell(const Scene& scene, const Vec2& x, Real dx, Real dy) 
   return out;
 }
 
+// The shares of the channel's cells that an elastic body cuts, with the small ones merged: a
+// cell left with less than half its area outside the body gives its share to the neighbour
+// on its free side (the one its free part's centroid points to) when that neighbour keeps
+// at least half of its own, which then sits at the two parts' common centroid with their
+// mass. A quarter-mass particle pressed against the body (the paper's leaflet on a 0.667 mm
+// lattice) was the first place the fluid's density drifted by 10%.
+std::map<std::pair<int, int>, CellShare> cutCells(const Scene& scene, int nx, int ny, Real dx,
+                                                  Real dy) {
+  std::map<std::pair<int, int>, CellShare> cells;
+  for (const Body& b : scene.bodies) {
+    if (b.kind != Body::Kind::elastic) continue;
+    Vec2 lo, hi;
+    b.shape.bounds(lo, hi);
+    const int i0 = std::max(0, static_cast<int>(std::floor(lo.x() / dx))),
+              i1 = std::min(nx - 1, static_cast<int>(std::floor(hi.x() / dx)));
+    const int j0 = std::max(0, static_cast<int>(std::floor(lo.y() / dy))),
+              j1 = std::min(ny - 1, static_cast<int>(std::floor(hi.y() / dy)));
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j)
+        cells[{i, j}] = fluidShareOfCell(scene, Vec2((i + 0.5) * dx, (j + 0.5) * dy), dx, dy);
+  }
+  for (auto& [ij, c] : cells) {
+    if (c.fraction <= 0 || c.fraction >= 0.5) continue;
+    const Vec2 d = c.centroid - Vec2((ij.first + 0.5) * dx, (ij.second + 0.5) * dy);
+    const std::pair<int, int> to = std::abs(d.x()) >= std::abs(d.y())
+                                       ? std::pair{ij.first + (d.x() > 0 ? 1 : -1), ij.second}
+                                       : std::pair{ij.first, ij.second + (d.y() > 0 ? 1 : -1)};
+    if (to.first < 0 || to.first >= nx || to.second < 0 || to.second >= ny) continue;
+    const Vec2 x_to((to.first + 0.5) * dx, (to.second + 0.5) * dy);
+    const bool in_wall = std::any_of(scene.bodies.begin(), scene.bodies.end(), [&](auto& b) {
+      return b.kind == Body::Kind::wall && b.shape.contains(x_to);
+    });
+    if (in_wall) continue;
+    auto it = cells.find(to);
+    if (it == cells.end()) it = cells.emplace(to, CellShare{1, x_to}).first;
+    CellShare& n = it->second;
+    if (n.fraction < 0.5 || n.fraction > 1) continue;  // small itself, or already merged
+    n.centroid = (n.fraction * n.centroid + c.fraction * c.centroid) / (n.fraction + c.fraction);
+    n.fraction += c.fraction;
+    c.fraction = 0;
+  }
+  return cells;
+}
+
 }  // namespace
 
 Discretisation discretise(const Scene& scene) {
@@ -100,6 +145,7 @@ BuiltScene buildParticles(const Scene& scene) {
   const int eb = layersOf(dom.bottom), et = layersOf(dom.top);
   ParticleSet& ps = out.particles;
   ps.reserve(static_cast<std::size_t>(nx + el + er) * (ny + eb + et));
+  const auto cut = cutCells(scene, nx, ny, D.dx, D.dy);
 
   auto wallParticle = [&](const Vec2& x, const Vec2& normal, Real depth, const Vec2& uw, int body) {
     const Index i = ps.add(Kind::wall, x, Vec2::Zero(), D.mass, D.rho0, out.next_id++);
@@ -157,8 +203,10 @@ BuiltScene buildParticles(const Scene& scene) {
       if (!scene.fluid) continue;
       // Fluid: the part of the particle's cell outside every elastic body (whose own lattice
       // fills it), at that part's centroid with that share of the mass, so that a leaflet
-      // thinner than the fluid spacing leaves neither a void nor an overlap.
-      const CellShare share = fluidShareOfCell(scene, x, D.dx, D.dy);
+      // thinner than the fluid spacing leaves neither a void nor an overlap (small shares
+      // merged into a neighbour: cutCells).
+      const auto c = cut.find({i, j});
+      const CellShare share = c != cut.end() ? c->second : CellShare{1, x};
       if (share.fraction >= kMinCellShare)
         ps.add(Kind::fluid, share.centroid, Vec2::Zero(), share.fraction * D.mass, D.rho0,
                out.next_id++);

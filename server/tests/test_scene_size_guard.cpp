@@ -30,7 +30,8 @@ TEST(SceneSizeGuard, RefusesATinyDxAtOnce) {
 }
 
 TEST(SceneSizeGuard, BoundsTheExactCountOfTheExamples) {
-  for (const char* name : {"default", "poiseuille", "channel-no-leaflet", "womersley"}) {
+  for (const char* name :
+       {"default", "paper-geometry", "poiseuille", "channel-no-leaflet", "womersley"}) {
     std::ifstream in(std::string(MITRALSPH_SOURCE_DIR) + "/api/examples/" + name + ".json");
     ASSERT_TRUE(in) << name;
     const Scene scene = loadScene(nlohmann::json::parse(in));

@@ -36,7 +36,7 @@ TEST(SceneDefaults, EmptyPatchGivesThePapersCase) {
   EXPECT_DOUBLE_EQ(s.fluid->density, 1056.0);
   EXPECT_DOUBLE_EQ(s.fluid->viscosity, 4e-3);
   EXPECT_DOUBLE_EQ(s.body_force.maxMagnitude(), 0.0);
-  EXPECT_DOUBLE_EQ(s.domain.length, 0.15);
+  EXPECT_DOUBLE_EQ(s.domain.length, 0.19);  // the paper's 0.15 + 4 cm upstream
   EXPECT_DOUBLE_EQ(s.domain.height, 0.02);
   EXPECT_EQ(s.domain.left.type, Side::Type::inlet);
   EXPECT_EQ(s.domain.left.profile, Side::Profile::uniform);
@@ -55,8 +55,8 @@ TEST(SceneDefaults, EmptyPatchGivesThePapersCase) {
   EXPECT_EQ(leaflet.name, "leaflet");
   EXPECT_EQ(leaflet.kind, Body::Kind::elastic);
   EXPECT_EQ(leaflet.shape.type, Shape::Type::rectangle);
-  EXPECT_DOUBLE_EQ(leaflet.shape.min.x(), 0.01);
-  EXPECT_DOUBLE_EQ(leaflet.shape.max.x(), 0.0105);
+  EXPECT_DOUBLE_EQ(leaflet.shape.min.x(), 0.05);  // the paper's W1 = 0.01, see scene_defaults
+  EXPECT_DOUBLE_EQ(leaflet.shape.max.x(), 0.0505);
   EXPECT_DOUBLE_EQ(leaflet.shape.min.y(), 0.0);
   EXPECT_DOUBLE_EQ(leaflet.shape.max.y(), 0.019);
   ASSERT_TRUE(leaflet.material.has_value());
@@ -104,7 +104,32 @@ TEST(SceneDefaults, EmptyBodiesRemovesTheLeaflet) {
   EXPECT_TRUE(s.bodies.empty());
   EXPECT_TRUE(s.fluid.has_value());
   EXPECT_EQ(s.source["bodies"], json::array());
-  EXPECT_EQ(s.source, fillScene(readExample("channel-no-leaflet.json")));
+  // The example is the paper's 15 cm channel (the default's 19 cm make room for the leaflet
+  // folding upstream), with the inlet and mid-channel flow-rate probes.
+  const Scene c = loadScene(readExample("channel-no-leaflet.json"));
+  EXPECT_TRUE(c.bodies.empty());
+  EXPECT_DOUBLE_EQ(c.domain.length, 0.15);
+  ASSERT_EQ(c.probes.size(), 2u);
+  EXPECT_EQ(c.probes[1].from, Vec2(0.075, 0.0));
+}
+
+TEST(SceneDefaults, PaperGeometryExampleHasTheLeaflet1cmFromTheInlet) {
+  // The paper's W1 = 1 cm and W^f = 15 cm; everything else is the default scene's.
+  const Scene p = loadScene(readExample("paper-geometry.json"));
+  EXPECT_DOUBLE_EQ(p.domain.length, 0.15);
+  ASSERT_EQ(p.bodies.size(), 1u);
+  EXPECT_DOUBLE_EQ(p.bodies[0].shape.min.x(), 0.01);
+  EXPECT_DOUBLE_EQ(p.bodies[0].shape.max.x(), 0.0105);
+  EXPECT_DOUBLE_EQ(p.bodies[0].clamp->min.x(), 0.0095);
+  EXPECT_EQ(p.probes[0].at, Vec2(0.0, 0.01));
+  json d = defaultSceneJson(), g = readExample("paper-geometry.json");
+  for (json* j : {&d, &g}) {
+    (*j)["domain"].erase("length");
+    (*j)["bodies"][0].erase("shape");
+    (*j)["bodies"][0].erase("clamp");
+    (*j).erase("probes");
+  }
+  EXPECT_EQ(d, g);
 }
 
 TEST(SceneDefaults, NullFluidGivesASolidOnlyScene) {
@@ -213,18 +238,17 @@ TEST(SceneLoad, ErrorListsEveryProblemReadably) {
   }
 }
 
-
 // The default scene probes the transvalvular pressure drop (1 cm upstream of the leaflet at
-// x = 0, 2 cm downstream of its downstream face at x = 0.0305, mid-height) and the flow rate
+// x = 0.04, 2 cm downstream of its downstream face at x = 0.0705, mid-height) and the flow rate
 // just past the inlet and at mid-channel; a patch replaces the list or removes it with null.
 TEST(SceneDefaults, DefaultProbesReadThePressureDropAndTheFlowRates) {
   const Scene s = loadScene(json::object());
   ASSERT_EQ(s.probes.size(), 4u);
   EXPECT_EQ(s.probes[0].name, "upstream");
   EXPECT_EQ(s.probes[0].type, Probe::Type::point);
-  EXPECT_EQ(s.probes[0].at, Vec2(0.0, 0.01));
+  EXPECT_EQ(s.probes[0].at, Vec2(0.04, 0.01));
   EXPECT_EQ(s.probes[1].name, "downstream");
-  EXPECT_EQ(s.probes[1].at, Vec2(0.0305, 0.01));
+  EXPECT_EQ(s.probes[1].at, Vec2(0.0705, 0.01));
   const Real leaflet_back = s.bodies[0].shape.max.x();
   EXPECT_NEAR(s.probes[0].at.x(), s.bodies[0].shape.min.x() - 0.01, 1e-12);
   EXPECT_NEAR(s.probes[1].at.x(), leaflet_back + 0.02, 1e-12);
@@ -233,7 +257,7 @@ TEST(SceneDefaults, DefaultProbesReadThePressureDropAndTheFlowRates) {
   EXPECT_EQ(s.probes[2].from, Vec2(0.0005, 0.0));
   EXPECT_EQ(s.probes[2].to, Vec2(0.0005, 0.02));
   EXPECT_EQ(s.probes[3].name, "mid_channel");
-  EXPECT_EQ(s.probes[3].from, Vec2(0.075, 0.0));
+  EXPECT_EQ(s.probes[3].from, Vec2(0.095, 0.0));
   EXPECT_EQ(Method{}.damping, s.method.damping);
   EXPECT_TRUE(loadScene(json::parse(R"({"probes": null})")).probes.empty());
   const Scene one = loadScene(json::parse(R"({"probes": [{"name": "q", "type": "section",

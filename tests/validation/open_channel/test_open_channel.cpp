@@ -21,6 +21,7 @@ TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
   const double dx = 1e-3;  // 20 particles across the 2 cm half channel (test resolution)
   const nlohmann::json scene_json = {
       {"bodies", nlohmann::json::array()},
+      {"domain", {{"length", 0.15}}},  // the paper's channel (the default's is 0.19 m)
       {"resolution", {{"dx", dx}}},
       {"time", {{"end", 1.0}, {"output_interval", 0.02}}},
   };

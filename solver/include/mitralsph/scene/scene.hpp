@@ -57,7 +57,7 @@ struct Side {
 };
 
 struct Domain {
-  Real length = 0.15;
+  Real length = 0.19;
   Real height = 0.02;
   Side left, right, bottom, top;
 };

@@ -51,8 +51,12 @@ def main():
             tip.append(g["position"][()][ids == tip_id][0])
         tip = np.array(tip)
 
-        times = a.times or list(np.linspace(t[0], t[-1], 6))
+        times = [ts for ts in (a.times or list(np.linspace(t[0], t[-1], 6))) if ts <= t[-1]]
         L, H = scene["domain"]["length"], scene["domain"]["height"]
+        # The view: from 25 mm upstream of the leaflet's root to 25 mm downstream (the leaflet
+        # is 19 mm long and bends both ways over the pulse).
+        root = 0.5 * (x0[:, 0].min() + x0[:, 0].max())
+        x_lo, x_hi = max(0.0, root - 0.025), min(L, root + 0.025)
         fig, ax = plt.subplots(figsize=(8, 4))
         cmap = plt.get_cmap("viridis")
         for n, ts in enumerate(times):
@@ -62,7 +66,7 @@ def main():
             p = g["position"][()][kk == el]
             ax.plot(p[:, 0] * 1e3, p[:, 1] * 1e3, ".", ms=1.5, color=cmap(n / max(1, len(times) - 1)),
                     label="t = %.3f s" % t[k])
-        ax.set_xlim(0, min(L, 0.05) * 1e3)
+        ax.set_xlim(x_lo * 1e3, x_hi * 1e3)
         ax.set_ylim(-1, H * 1e3 + 0.5)
         ax.axhline(0, color="k", lw=1)
         ax.set_aspect("equal")
@@ -74,26 +78,30 @@ def main():
         fig.savefig(os.path.join(a.out, "leaflet_positions.png"), dpi=150)
         plt.close(fig)
 
-        # Velocity field (arrows) at the stage of the largest tip displacement.
-        k = int(np.argmax(np.hypot(*(tip - tip[0]).T)))
-        g = fr[k]
-        kk = g["kind"][()]
-        p = g["position"][()]
-        v = g["velocity"][()]
-        fl = (kk == kinds["fluid"]) & (p[:, 0] < 0.05)
-        fig, ax = plt.subplots(figsize=(8, 4))
-        sp = np.hypot(v[fl, 0], v[fl, 1])
-        q = ax.quiver(p[fl, 0] * 1e3, p[fl, 1] * 1e3, v[fl, 0], v[fl, 1], sp, cmap="plasma",
-                      scale=None, width=0.0015)
-        fig.colorbar(q, ax=ax, label="|u| (m/s)")
-        s = kk == el
-        ax.plot(p[s, 0] * 1e3, p[s, 1] * 1e3, "k.", ms=1)
-        ax.set_aspect("equal")
-        ax.set_xlim(0, 50)
-        ax.set_ylim(0, H * 1e3)
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y (mm)")
-        ax.set_title("Velocity field at t = %.3f s" % t[k])
+        # Velocity field (arrows) at the stage of the largest downstream tip displacement and,
+        # when the leaflet also bends upstream (the reversed flow), at the largest upstream one.
+        stages = [int(np.argmax(tip[:, 0]))]
+        if tip[:, 0].min() < tip[0, 0] - 1e-3:
+            stages.append(int(np.argmin(tip[:, 0])))
+        fig, axes = plt.subplots(len(stages), 1, figsize=(8, 3.6 * len(stages)), squeeze=False)
+        for ax, k in zip(axes[:, 0], stages):
+            g = fr[k]
+            kk = g["kind"][()]
+            p = g["position"][()]
+            v = g["velocity"][()]
+            fl = (kk == kinds["fluid"]) & (p[:, 0] > x_lo) & (p[:, 0] < x_hi)
+            sp = np.hypot(v[fl, 0], v[fl, 1])
+            q = ax.quiver(p[fl, 0] * 1e3, p[fl, 1] * 1e3, v[fl, 0], v[fl, 1], sp, cmap="plasma",
+                          scale=None, width=0.0015)
+            fig.colorbar(q, ax=ax, label="|u| (m/s)")
+            s = kk == el
+            ax.plot(p[s, 0] * 1e3, p[s, 1] * 1e3, "k.", ms=1)
+            ax.set_aspect("equal")
+            ax.set_xlim(x_lo * 1e3, x_hi * 1e3)
+            ax.set_ylim(0, H * 1e3)
+            ax.set_xlabel("x (mm)")
+            ax.set_ylabel("y (mm)")
+            ax.set_title("Velocity field at t = %.3f s" % t[k])
         fig.tight_layout()
         fig.savefig(os.path.join(a.out, "velocity_field.png"), dpi=150)
         plt.close(fig)

@@ -1,0 +1,181 @@
+#!/usr/bin/env /usr/bin/python3
+"""The paper's case (the default scene): a full period, and the self-convergence of the tip.
+
+  /usr/bin/python3 tests/bench/paper_case.py [--exe build/solver/mitralsph] [--threads 1]
+  /usr/bin/python3 tests/bench/paper_case.py --convergence      # tip at T/4, three resolutions
+  /usr/bin/python3 tests/bench/paper_case.py --scene api/examples/paper-geometry.json
+
+Period: runs `mitralsph run` on the scene (default api/examples/default.json) to its end time,
+reads the CLI's summary (particles, steps, wall time, solid sub-steps, crossings) and the
+result's tip trajectory, writes tests/bench/results/paper_case.json and the paper's figures
+(tests/bench/paper_figures.py) into docs/img/paper_period/.
+
+Convergence: the same scene to t = T/4 with the leaflet's spacing at 1/2, 1/3 and 1/4 of its
+thickness (2, 3 and 4 particles across) and the fluid's four times that (1, 0.667 and 0.5 mm
+for the paper's 0.5 mm leaflet); prints the tip displacement at T/4 at each and the observed
+order p, the root of (d1 - d2) / (d2 - d3) = (h1^p - h2^p) / (h2^p - h3^p), and writes
+tests/bench/results/paper_convergence.json.
+Needs Debian's python3-h5py and python3-numpy (and matplotlib for the figures).
+"""
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+
+
+def tip_track(path):
+    """(t, x, y) of the elastic particle farthest from the clamp at t = 0 (highest y)."""
+    with h5py.File(path, "r") as f:
+        s = f["snapshots"]
+        n = int(s.attrs["frames_complete"])
+        el = json.loads(f.attrs["kinds"])["elastic"]
+        g0 = s["%06d" % 0]
+        k = g0["kind"][()] == el
+        tip = g0["id"][()][k][np.argmax(g0["position"][()][k][:, 1])]
+        rows = []
+        for i in range(n):
+            g = s["%06d" % i]
+            rows.append((g.attrs["time"], *g["position"][()][g["id"][()] == tip][0]))
+        return np.array(rows)
+
+
+def run(exe, scene, out, threads):
+    """Runs the CLI; returns its summary numbers and the exit status."""
+    p = subprocess.run([exe, "run", scene, "-o", out, "--threads", str(threads)],
+                       capture_output=True, text=True)
+    text = p.stdout + p.stderr.replace("\r", "\n")
+    m = re.search(r"(\d+) particles, (\d+) steps, t = ([\d.e+-]+) s, ([\d.]+) s wall", text)
+    if not m:
+        sys.exit("no summary from %s:\n%s" % (exe, text[-2000:]))
+    r = {"particles": int(m.group(1)), "steps": int(m.group(2)), "t_end": float(m.group(3)),
+         "wall_s": float(m.group(4)), "exit": p.returncode}
+    m = re.search(r"(\d+) solid sub-steps, (\d+) fluid particles crossed", text)
+    if m:
+        r["solid_substeps"], r["crossings"] = int(m.group(1)), int(m.group(2))
+    m = re.search(r'"message": "([^"]*)"', text)
+    if m:
+        r["diagnosis"] = m.group(1)
+    return r
+
+
+def period(a, results):
+    out_h5 = os.path.join(a.work, "period.h5")
+    r = run(a.exe, a.scene, out_h5, a.threads)
+    with open(a.scene) as f:
+        scene = json.load(f)
+    tr = tip_track(out_h5)
+    r.update(scene=os.path.relpath(a.scene, ROOT), threads=a.threads,
+             fluid_dx=scene["resolution"]["dx"], solid_dx=scene["bodies"][0].get("dx"),
+             tip_max_downstream_mm=1e3 * float(np.max(tr[:, 1] - tr[0, 1])),
+             tip_max_upstream_mm=1e3 * float(np.min(tr[:, 1] - tr[0, 1])),
+             tip=[[float(v) for v in row] for row in tr])
+    print("period: %d particles, %d steps, t = %.3f s, %.0f s wall (%d thread%s), "
+          "%s solid sub-steps, %s crossings%s" %
+          (r["particles"], r["steps"], r["t_end"], r["wall_s"], a.threads,
+           "" if a.threads == 1 else "s", r.get("solid_substeps"), r.get("crossings"),
+           "; stopped: " + r["diagnosis"] if "diagnosis" in r else ""))
+    print("tip: %.1f mm downstream at most, %.1f mm upstream at most" %
+          (r["tip_max_downstream_mm"], -r["tip_max_upstream_mm"]))
+    results["period"] = r
+    subprocess.run([sys.executable, os.path.join(HERE, "paper_figures.py"), out_h5, "--out",
+                    a.figures, "--times", "0.1", "0.25", "0.45", "0.6", "0.75", "0.9"],
+                   check=False)
+
+
+def observed_order(h, d):
+    """p with (d1 - d2) / (d2 - d3) = (h1^p - h2^p) / (h2^p - h3^p), by bisection on
+    [0.05, 8]; None when the differences change sign (no monotone convergence)."""
+    if (d[0] - d[1]) * (d[1] - d[2]) <= 0:
+        return None
+    target = (d[0] - d[1]) / (d[1] - d[2])
+
+    def f(p):
+        return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p) - target
+
+    lo, hi = 0.05, 8.0
+    if f(lo) * f(hi) > 0:
+        return None
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if f(lo) * f(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def convergence(a, results):
+    with open(a.scene) as f:
+        base = json.load(f)
+    T = base["domain"]["left"]["velocity"]["period"]
+    shape = base["bodies"][0]["shape"]
+    thickness = min(shape["max"][0] - shape["min"][0], shape["max"][1] - shape["min"][1])
+    rows = []
+    for across in (2, 3, 4):
+        dx = 4 * thickness / across
+        s = json.loads(json.dumps(base))
+        s["resolution"]["dx"] = dx
+        s["bodies"][0]["dx"] = dx / 4
+        s["time"]["end"] = T / 4
+        s["time"]["output_interval"] = T / 20
+        sp = os.path.join(a.work, "conv_%g.json" % dx)
+        with open(sp, "w") as f:
+            json.dump(s, f)
+        h5 = sp[:-5] + ".h5"
+        r = run(a.exe, sp, h5, a.threads)
+        r.update(fluid_dx=dx, solid_dx=dx / 4)
+        rows.append(r)
+        if "diagnosis" in r:
+            print("dx %.3f mm: %d particles, stopped at t = %.4f s after %d steps: %s" %
+                  (dx * 1e3, r["particles"], r["t_end"], r["steps"], r["diagnosis"]))
+            continue
+        tr = tip_track(h5)
+        k = int(np.argmin(np.abs(tr[:, 0] - T / 4)))
+        r.update(t=float(tr[k, 0]), tip_dx_mm=1e3 * float(tr[k, 1] - tr[0, 1]),
+                 tip_dy_mm=1e3 * float(tr[k, 2] - tr[0, 2]))
+        print("dx %.3f mm: %d particles, %d steps, %.0f s wall, tip at t = %.3f s: "
+              "(%+.3f, %+.3f) mm" % (dx * 1e3, r["particles"], r["steps"], r["wall_s"], r["t"],
+                                    r["tip_dx_mm"], r["tip_dy_mm"]))
+    order = None
+    if all("tip_dx_mm" in r for r in rows):
+        d = [r["tip_dx_mm"] for r in rows]
+        order = observed_order([r["fluid_dx"] for r in rows], d)
+        print("observed order of the tip's x displacement at T/4: %s (differences %.3f, %.3f mm)"
+              % ("%.2f" % order if order is not None else "undefined", d[0] - d[1], d[1] - d[2]))
+    else:
+        print("observed order: not measured (a run stopped before T/4)")
+    results["convergence"] = {"rows": rows, "observed_order": order, "threads": a.threads}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "solver", "mitralsph"))
+    ap.add_argument("--scene", default=os.path.join(ROOT, "api", "examples", "default.json"))
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--convergence", action="store_true", help="tip at T/4 at three resolutions")
+    ap.add_argument("--figures", default=os.path.join(ROOT, "docs", "img", "paper_period"))
+    ap.add_argument("--work", default=tempfile.mkdtemp(prefix="mitralsph_paper_"))
+    a = ap.parse_args()
+    if not os.path.exists(a.exe):
+        sys.exit("needs %s (build first, or --exe)" % a.exe)
+    os.makedirs(a.work, exist_ok=True)
+    results = {}
+    name = "paper_convergence.json" if a.convergence else "paper_case.json"
+    (convergence if a.convergence else period)(a, results)
+    os.makedirs(os.path.join(HERE, "results"), exist_ok=True)
+    with open(os.path.join(HERE, "results", name), "w") as f:
+        json.dump(results, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

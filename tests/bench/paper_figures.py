@@ -90,6 +90,11 @@ def main():
             p = g["position"][()]
             v = g["velocity"][()]
             fl = (kk == kinds["fluid"]) & (p[:, 0] > x_lo) & (p[:, 0] < x_hi)
+            # At most ~2,500 arrows (a fine run has 8,000 particles in the view): every
+            # n-th fluid particle by id, the same ones in every panel.
+            ids = g["id"][()]
+            stride = max(1, int(np.ceil(fl.sum() / 2500)))
+            fl &= ids % stride == 0
             sp = np.hypot(v[fl, 0], v[fl, 1])
             q = ax.quiver(p[fl, 0] * 1e3, p[fl, 1] * 1e3, v[fl, 0], v[fl, 1], sp, cmap="plasma",
                           scale=None, width=0.0015)

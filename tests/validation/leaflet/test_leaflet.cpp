@@ -54,10 +54,10 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
       sum.steps, sim.solidSubsteps(), sum.particles, sum.wall_s, sim.leafletCrossings());
   ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished)
       << (sum.diagnosis ? sum.diagnosis->toJson().dump(2) : std::string("no diagnosis"));
-  // Not yet asserted: the issue asks for zero crossings; this coupling still lets a few fluid
-  // particles through (9 in these 0.06 s and 22 in 0.12 s at this resolution with the fluid
-  // shielded across the leaflet and two coupling passes; 12 and 43 before; measured
-  // 2026-12-15). Printed above.
+  // Not yet asserted: the issue asks for zero crossings; at this resolution (2 solid particles
+  // across) the coupling still lets a few fluid particles through (12 in these 0.06 s with the
+  // fluid-solid pairs across the leaflet shielded too; 9-11 before; measured 2026-12-15; the
+  // default scene, 4 across, had 1 in its whole period). Printed above.
   EXPECT_GT(sim.solidSubsteps(), 10 * sum.steps) << "the solid should be sub-stepped";
 
   const double L = scene.domain.length, H = scene.domain.height;

@@ -17,23 +17,10 @@ import sys
 import tempfile
 import time
 
-import h5py
 import numpy as np
 
-
-def tip_track(path):
-    with h5py.File(path, "r") as f:
-        s = f["snapshots"]
-        n = int(s.attrs["frames_complete"])
-        g0 = s["%06d" % 0]
-        el = json.loads(f.attrs["kinds"])["elastic"]
-        k = g0["kind"][()] == el
-        tip = g0["id"][()][k][np.argmax(g0["position"][()][k][:, 1])]
-        out = []
-        for i in range(n):
-            g = s["%06d" % i]
-            out.append((g.attrs["time"], *g["position"][()][g["id"][()] == tip][0]))
-        return np.array(out)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from paper_case import tip_track  # noqa: E402
 
 
 def main():

@@ -93,7 +93,7 @@ void sideOfSurfacesWithRoot(const ParticleSet& ps, const std::vector<MidSurface>
 void shieldAcrossSurfaces(const ParticleSet& ps, const NeighborList& nl,
                           const std::vector<MidSurface>& surfaces, Real reach,
                           FluidShield& shield) {
-  std::vector<signed char> side;
+  std::vector<signed char>& side = shield.fluid_side;
   std::vector<signed char>& other = shield.side;
   locate(ps, surfaces, reach, side, &shield.surface, &shield.segment, &shield.at);
   locate(ps, surfaces, reach, other, nullptr, nullptr, nullptr, true);

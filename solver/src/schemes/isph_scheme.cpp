@@ -35,10 +35,10 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   const NeighborList& nl = w.nl;
   const Index n = ps.n_real;
   if (solid_) {
-    // Which side of each thin body the fluid near it is on (to count crossings), and the
-    // fluid pairs that reach through a body: they see the body instead (leaflet_guard.hpp).
+    // The fluid pairs that reach through a thin body: they see the body instead
+    // (leaflet_guard.hpp); the shield also keeps which side of it the fluid near it is on
+    // (to count crossings).
     surfaces_ = buildMidSurfaces(ps, w.solid);
-    sideOfSurfaces(ps, surfaces_, 2 * w.disc.h, side_before_);
     shieldAcrossSurfaces(ps, nl, surfaces_, 2 * w.disc.h, shield_);
     setShieldVelocity(ps, w.solid, surfaces_, ps.v, shield_);
     restDensities(ps, body_density_, rho0_, rest_);
@@ -114,7 +114,7 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   ps.dropImages();
   if (solid_) {
     sideOfSurfaces(ps, buildMidSurfaces(ps, w.solid), 2 * w.disc.h, side_after_);
-    report.crossings = countCrossings(side_before_, side_after_);
+    report.crossings = countCrossings(shield_.fluid_side, side_after_);
   }
 
   // 6. Boundaries after the move: periodic wrap, symmetry reflection, buffer exchange.

@@ -60,11 +60,12 @@ void sideOfSurfacesWithRoot(const ParticleSet& ps, const std::vector<MidSurface>
 // 0.667 mm; 3.3% with these pairs shielded). So these pairs are `across` too; an elastic
 // particle's own shield velocity is its velocity (the body moves with itself).
 struct FluidShield {
-  std::vector<unsigned char> across;  // per neighbour-list pair
-  std::vector<int> surface, segment;  // per real particle: nearest surface, segment (-1: none)
-  std::vector<Real> at;               // position along that segment, 0..1
-  std::vector<Vec2> v;                // per real particle: the body's velocity there
-  std::vector<signed char> side;      // per real particle: sideOfSurfacesWithRoot
+  std::vector<unsigned char> across;    // per neighbour-list pair
+  std::vector<int> surface, segment;    // per real particle: nearest surface, segment (-1: none)
+  std::vector<Real> at;                 // position along that segment, 0..1
+  std::vector<Vec2> v;                  // per real particle: the body's velocity there
+  std::vector<signed char> fluid_side;  // per real particle: sideOfSurfaces
+  std::vector<signed char> side;        // per real particle: sideOfSurfacesWithRoot
   bool active() const { return !across.empty(); }
   bool isAcross(Index k) const { return !across.empty() && across[k]; }
 };

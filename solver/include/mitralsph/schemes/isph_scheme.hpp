@@ -40,7 +40,7 @@ class IsphScheme {
   PressureSolver pressure_;
   std::unique_ptr<SolidSubstepper> solid_;
   std::vector<Real> body_density_, rest_;
-  std::vector<signed char> side_before_, side_after_;
+  std::vector<signed char> side_after_;
   bool project(World& w, Real dt, const Vec2& g, bool again, StepReport& report);
 
   std::vector<MidSurface> surfaces_;  // the thin bodies' mid-surfaces at t, this step

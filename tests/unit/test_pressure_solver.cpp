@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <tuple>
 #include <vector>
 
 #include "mitralsph/kernels/kernel.hpp"
@@ -94,11 +95,17 @@ Real manufactured(const Vec2& x, Real side) {
          25 * X * Y + 10;
 }
 
-class PressureManufactured : public ::testing::TestWithParam<Method::Kernel> {};
+// Each test runs with both kernels and both preconditioners of the pressure solver.
+class PressureManufactured
+    : public ::testing::TestWithParam<std::tuple<Method::Kernel, PressureSolver::Preconditioner>> {
+ protected:
+  Method::Kernel kernel() const { return std::get<0>(GetParam()); }
+  PressureSolver::Preconditioner preconditioner() const { return std::get<1>(GetParam()); }
+};
 
 TEST_P(PressureManufactured, RecoversPressureWithDirichletBand) {
   const int n = 32;
-  Box b = makeBox(n, 1e-3, GetParam());
+  Box b = makeBox(n, 1e-3, kernel());
   const Real side = n * b.dx;
   std::vector<Real> P(b.ps.n_real);
   for (Index a = 0; a < b.ps.n_real; ++a) P[a] = manufactured(b.ps.x[a], side);
@@ -115,6 +122,7 @@ TEST_P(PressureManufactured, RecoversPressureWithDirichletBand) {
   NeighborList nl;
   buildNeighborList(b.ps.x, b.ps.n_real, b.ps.size(), b.kernel, cells, nl);
   PressureSolver solver;
+  solver.setPreconditioner(preconditioner());
   const PressureStats st = solver.solve(b.ps, nl, inputFor(b, drho, dirichlet), false);
 
   Real err = 0, pmax = 0;
@@ -137,7 +145,7 @@ TEST_P(PressureManufactured, RecoversPressureUpToItsMeanWithoutDirichletRows) {
   // A closed box with no fixed pressure: the system is singular (constants), the solver pins
   // one particle and shifts to zero mean, so it must return P - mean(P).
   const int n = 24;
-  Box b = makeBox(n, 1e-3, GetParam());
+  Box b = makeBox(n, 1e-3, kernel());
   const Real side = n * b.dx;
   std::vector<Real> P(b.ps.n_real);
   Real mean = 0;
@@ -150,6 +158,7 @@ TEST_P(PressureManufactured, RecoversPressureUpToItsMeanWithoutDirichletRows) {
   NeighborList nl;
   buildNeighborList(b.ps.x, b.ps.n_real, b.ps.size(), b.kernel, cells, nl);
   PressureSolver solver;
+  solver.setPreconditioner(preconditioner());
   const PressureStats st = solver.solve(b.ps, nl, inputFor(b, drho, dirichlet), false);
 
   Real err = 0, pmax = 0, got_mean = 0;
@@ -170,12 +179,13 @@ TEST_P(PressureManufactured, WarmStartAndReusedFactorisationGiveTheSameAnswer) {
   // Solve twice on the same layout with a different source: the second solve reuses the
   // incomplete LU and starts from the first answer; it must still be exact.
   const int n = 24;
-  Box b = makeBox(n, 1e-3, GetParam());
+  Box b = makeBox(n, 1e-3, kernel());
   const Real side = n * b.dx;
   CellList cells;
   NeighborList nl;
   buildNeighborList(b.ps.x, b.ps.n_real, b.ps.size(), b.kernel, cells, nl);
   PressureSolver solver;
+  solver.setPreconditioner(preconditioner());
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<Real> P(b.ps.n_real);
     for (Index a = 0; a < b.ps.n_real; ++a)
@@ -198,9 +208,46 @@ TEST_P(PressureManufactured, WarmStartAndReusedFactorisationGiveTheSameAnswer) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Kernels, PressureManufactured,
-                         ::testing::Values(Method::Kernel::cubic_spline,
-                                           Method::Kernel::wendland_c2));
+INSTANTIATE_TEST_SUITE_P(
+    KernelsAndPreconditioners, PressureManufactured,
+    ::testing::Combine(::testing::Values(Method::Kernel::cubic_spline, Method::Kernel::wendland_c2),
+                       ::testing::Values(PressureSolver::Preconditioner::multigrid,
+                                         PressureSolver::Preconditioner::ilu)));
+
+TEST(PressureMultigrid, IterationsStayNearlyFlatAsTheLatticeGrows) {
+  // The reason for the multigrid: on the same problem at 4 and 16 times the unknowns its
+  // BiCGSTAB iterations may grow by a few, where the incomplete LU's roughly double with each
+  // quadrupling (printed beside them). Source: a smooth field; Dirichlet band P = 0.
+  int mg_first = 0, mg_last = 0;
+  for (int n : {24, 48, 96}) {
+    Box b = makeBox(n, 1e-3, Method::Kernel::cubic_spline);
+    const Real side = n * b.dx;
+    std::vector<Real> L(b.ps.n_real);
+    for (Index a = 0; a < b.ps.n_real; ++a) L[a] = manufactured(b.ps.x[a], side) / (side * side);
+    const std::vector<Real> drho = sourceFor(L);
+    std::vector<Real> dirichlet(b.ps.n_real, std::numeric_limits<Real>::quiet_NaN());
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        if (std::min({i, j, n - 1 - i, n - 1 - j}) < 3) dirichlet[j * n + i] = 0;
+    CellList cells;
+    NeighborList nl;
+    buildNeighborList(b.ps.x, b.ps.n_real, b.ps.size(), b.kernel, cells, nl);
+    int its[2] = {0, 0};
+    for (auto pre :
+         {PressureSolver::Preconditioner::multigrid, PressureSolver::Preconditioner::ilu}) {
+      PressureSolver solver;
+      solver.setPreconditioner(pre);
+      std::fill(b.ps.p.begin(), b.ps.p.end(), 0);
+      const PressureStats st = solver.solve(b.ps, nl, inputFor(b, drho, dirichlet), false);
+      ASSERT_TRUE(st.converged);
+      its[pre == PressureSolver::Preconditioner::ilu] = st.iterations;
+    }
+    std::printf("%d unknowns: multigrid %d iterations, incomplete LU %d\n", n * n, its[0], its[1]);
+    if (n == 24) mg_first = its[0];
+    mg_last = its[0];
+  }
+  EXPECT_LE(mg_last, mg_first + 4);
+}
 
 TEST(PressureLaplacian, Eq13OfQuadraticIsExactLaplacian) {
   // P = x^2 + y^2: div(grad(P) / rho) = 4 / rho0. On interior particles (full support) the

@@ -291,5 +291,15 @@ TEST(SceneDefaults, BadProbesAreReportedWithTheirPointers) {
   EXPECT_TRUE(has(pointers(R"({"method": {"damping": -1}})"), "/method/damping minimum"));
 }
 
+TEST(SceneLoad, PressureSolverIsMultigridUnlessTheSceneAsksForIncompleteLu) {
+  EXPECT_EQ(loadScene(json::object()).method.pressure_solver, Method::PressureSolver::multigrid);
+  EXPECT_EQ(
+      loadScene(json::parse(R"({"method": {"pressure_solver": "ilu"}})")).method.pressure_solver,
+      Method::PressureSolver::ilu);
+  EXPECT_EQ(loadScene(json::parse(R"({"method": {"pressure_solver": "multigrid"}})"))
+                .method.pressure_solver,
+            Method::PressureSolver::multigrid);
+}
+
 }  // namespace
 }  // namespace mitralsph

@@ -118,6 +118,7 @@ const RuleCase kRuleCases[] = {
   {"coupling_passes_zero", R"({"method": {"coupling_passes": 0}})", "/method/coupling_passes", "minimum"},
   {"coupling_passes_many", R"({"method": {"coupling_passes": 5}})", "/method/coupling_passes", "maximum"},
   {"coupling_passes_fraction", R"({"method": {"coupling_passes": 1.5}})", "/method/coupling_passes", "type"},
+  {"pressure_solver_enum", R"({"method": {"pressure_solver": "amg"}})", "/method/pressure_solver", "enum"},
   {"xsph_one", R"({"method": {"xsph_epsilon": 1}})", "/method/xsph_epsilon", "exclusiveMaximum"},
   {"xsph_negative", R"({"method": {"xsph_epsilon": -0.1}})", "/method/xsph_epsilon", "minimum"},
   {"method_unknown", R"({"method": {"solver": "cg"}})", "/method/solver", "additionalProperties"},

@@ -177,33 +177,37 @@ Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> PressureSolver::m
 
 namespace {
 
-// A preconditioner for Eigen's BiCGSTAB that applies an incomplete LU factorised elsewhere,
-// so one factorisation can serve the matrices of several steps.
-class SharedIlu {
+// A preconditioner for Eigen's BiCGSTAB that applies one built elsewhere (an incomplete LU or
+// a multigrid hierarchy), so that it can serve the matrices of several steps.
+template <class P>
+class Shared {
  public:
-  SharedIlu() = default;
-  void use(const Eigen::IncompleteLUT<double>* ilu) { ilu_ = ilu; }
+  Shared() = default;
+  void use(const P* p) { p_ = p; }
   template <class M>
-  SharedIlu& analyzePattern(const M&) {
+  Shared& analyzePattern(const M&) {
     return *this;
   }
   template <class M>
-  SharedIlu& factorize(const M&) {
+  Shared& factorize(const M&) {
     return *this;
   }
   template <class M>
-  SharedIlu& compute(const M&) {
+  Shared& compute(const M&) {
     return *this;
   }
   template <class R>
-  Eigen::VectorXd solve(const R& b) const {
-    return ilu_->solve(b);
+  decltype(auto) solve(const R& b) const {
+    return p_->solve(b);
   }
   Eigen::ComputationInfo info() const { return Eigen::Success; }
 
  private:
-  const Eigen::IncompleteLUT<double>* ilu_ = nullptr;
+  const P* p_ = nullptr;
 };
+
+template <class P>
+using Bicgstab = Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>, Shared<P>>;
 
 }  // namespace
 
@@ -214,32 +218,53 @@ PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
   const Index n = ps.n_real;
   x_.resize(n);
   for (Index i = 0; i < n; ++i) x_[i] = ps.p[i];  // warm start
-  Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>, SharedIlu> solver;
-  solver.setTolerance(tolerance_);
-  solver.setMaxIterations(max_iterations_);
-  solver.preconditioner().use(&ilu_);
-  auto factorise = [&] {
-    ilu_.setDroptol(1e-4);
-    ilu_.setFillfactor(4);
-    ilu_.compute(A);
+  Eigen::VectorXd xs;
+  PressureStats st;
+  const auto run = [&](auto& solver, auto* preconditioner) {
+    solver.setTolerance(tolerance_);
+    solver.setMaxIterations(max_iterations_);
+    solver.preconditioner().use(preconditioner);
+    solver.compute(A);
+    xs = solver.solveWithGuess(b_, x_);
+    st.iterations = static_cast<int>(solver.iterations());
+    st.error = solver.error();
+    st.converged = solver.info() == Eigen::Success && xs.allFinite();
+  };
+  // The preconditioner is rebuilt when the unknowns change (particles added, removed or
+  // reordered) and otherwise reused from the last solve, the matrix changing little from step
+  // to step (a stale one costs iterations, never accuracy), until its iterations double.
+  // The incomplete LU's factorisation costs about two solves; the multigrid's hierarchy a
+  // third of one, and reusing it keeps the finest level's matrix current (updateFine).
+  const bool multigrid = preconditioner_ == Preconditioner::multigrid;
+  const auto prepare = [&](bool rebuild) {
+    if (multigrid) {
+      rebuild ? amg_.build(A) : amg_.updateFine(A);
+    } else if (rebuild) {
+      ilu_.setDroptol(1e-4);
+      ilu_.setFillfactor(4);
+      ilu_.compute(A);
+    }
     have_preconditioner_ = true;
   };
+  const auto iterate = [&] {
+    if (multigrid) {
+      Bicgstab<AmgPreconditioner> solver;
+      run(solver, &amg_);
+    } else {
+      Bicgstab<Eigen::IncompleteLUT<double>> solver;
+      run(solver, &ilu_);
+    }
+  };
   const bool fresh = !have_preconditioner_ || !same_layout;
-  if (fresh) factorise();
-  solver.compute(A);
-  Eigen::VectorXd xs = solver.solveWithGuess(b_, x_);
-  bool refactorised = fresh;
-  if (!fresh && (solver.info() != Eigen::Success ||
-                 solver.iterations() > 2 * std::max(fresh_iterations_, 5))) {
-    factorise();
-    xs = solver.solveWithGuess(b_, x_);
-    refactorised = true;
+  prepare(fresh);
+  iterate();
+  bool rebuilt = fresh;
+  if (!fresh && (!st.converged || st.iterations > 2 * std::max(fresh_iterations_, 5))) {
+    prepare(true);
+    iterate();
+    rebuilt = true;
   }
-  if (refactorised) fresh_iterations_ = static_cast<int>(solver.iterations());
-  PressureStats st;
-  st.iterations = static_cast<int>(solver.iterations());
-  st.error = solver.error();
-  st.converged = solver.info() == Eigen::Success && xs.allFinite();
+  if (rebuilt) fresh_iterations_ = st.iterations;
   st.unknowns = n;
   st.nonzeros = A.nonZeros();
   if (!st.converged) return st;
@@ -257,7 +282,8 @@ PressureStats PressureSolver::solve(ParticleSet& ps, const NeighborList& nl,
 
 std::size_t PressureSolver::memoryBytes() const {
   return outer_.capacity() * sizeof(int) + inner_.capacity() * sizeof(int) +
-         values_.capacity() * sizeof(double) + 3 * sizeof(double) * b_.size();
+         values_.capacity() * sizeof(double) + 3 * sizeof(double) * b_.size() +
+         amg_.memoryBytes();  // (Eigen keeps the incomplete LU's factors private)
 }
 
 }  // namespace mitralsph

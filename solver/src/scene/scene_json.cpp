@@ -154,6 +154,9 @@ Scene sceneFromJson(const nlohmann::json& filled) {
                                                                 : Method::SolidSubsteps::automatic;
   scene.method.damping = m.value("damping", 0.0);
   scene.method.coupling_passes = static_cast<int>(m.value("coupling_passes", 2.0));
+  scene.method.pressure_solver = m.value("pressure_solver", "multigrid") == "ilu"
+                                     ? Method::PressureSolver::ilu
+                                     : Method::PressureSolver::multigrid;
   for (const json& p : filled.value("probes", json::array())) {
     Probe probe;
     probe.name = p.at("name").get<std::string>();

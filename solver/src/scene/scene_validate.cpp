@@ -123,7 +123,7 @@ void checkMethod(JsonChecker& check, const json& scene) {
   if (!method || !check.object(*method, "/method",
                                {"scheme", "kernel", "xsph_epsilon", "pressure_gradient", "shifting",
                                 "density_relaxation", "solid_substeps", "coupling_passes",
-                                "sound_speed", "density_diffusion", "damping"}))
+                                "sound_speed", "density_diffusion", "damping", "pressure_solver"}))
     return;
   check.enumeration(*method, "/method", "scheme", {"isph", "wcsph"}, Presence::required);
   check.number(*method, "/method", "sound_speed", Presence::optional, Range().atLeast(0.0));
@@ -146,6 +146,8 @@ void checkMethod(JsonChecker& check, const json& scene) {
     check.report("/method/coupling_passes", "type",
                  "must be a whole number of passes (1 to 4), got " + std::to_string(*passes));
   check.number(*method, "/method", "damping", Presence::optional, Range().atLeast(0.0));
+  check.enumeration(*method, "/method", "pressure_solver", {"multigrid", "ilu"},
+                    Presence::optional);
 }
 
 // Open boundaries create and remove fluid particles; a scene without fluid cannot have them.

@@ -15,6 +15,9 @@ namespace mitralsph {
 
 IsphScheme::IsphScheme(const World& w)
     : mu_(w.scene.fluid ? w.scene.fluid->viscosity : 0), rho0_(w.disc.rho0) {
+  pressure_.setPreconditioner(w.scene.method.pressure_solver == Method::PressureSolver::ilu
+                                  ? PressureSolver::Preconditioner::ilu
+                                  : PressureSolver::Preconditioner::multigrid);
   if (!w.scene.fluid || w.solid.empty()) return;
   solid_ = std::make_unique<SolidSubstepper>(w);
   for (const Body& b : w.scene.bodies)

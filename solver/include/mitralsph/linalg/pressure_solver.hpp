@@ -8,15 +8,18 @@
 //   outlet-buffer o (Dirichlet): P_o = p_out.
 // Images stand for their owners. Without any Dirichlet row the pressure's free constant is
 // fixed by pinning one fluid particle, then shifting to zero mean over the fluid.
-// Solved by BiCGSTAB (the system is not symmetric) preconditioned by an incomplete LU
-// factorisation, warm-started from the previous step's pressure. The factorisation is reused
-// while the particle set keeps its size and order (the matrix changes little from step to
-// step; a stale preconditioner costs iterations, never accuracy) and refreshed when its
-// iteration count has doubled. Jacobi needed ~1000 iterations on the paper's channel
-// (12,000 unknowns), incomplete LU ~30.
+// Solved by BiCGSTAB (the system is not symmetric), warm-started from the previous step's
+// pressure, preconditioned by one V-cycle of smoothed-aggregation multigrid (default;
+// amg_preconditioner.hpp) or by an incomplete LU factorisation (the solver before it, kept
+// to measure against). Either is reused while the particle set keeps its size and order (a
+// stale preconditioner costs iterations, never accuracy) and rebuilt when its iteration
+// count has doubled. On the paper's case (17,254 unknowns): Jacobi ~1000
+// iterations, incomplete LU 44 (0.12 s, its factorisation 0.24 s), multigrid 13 (0.05 s,
+// its build 0.024 s).
 #include <Eigen/Sparse>
 #include <vector>
 
+#include "mitralsph/linalg/amg_preconditioner.hpp"
 #include "mitralsph/neighbors/neighbor_list.hpp"
 #include "mitralsph/particles/particle_set.hpp"
 
@@ -61,8 +64,13 @@ struct PressureStats {
 
 class PressureSolver {
  public:
+  enum class Preconditioner { multigrid, ilu };
   PressureSolver();
   void setTolerance(double tol) { tolerance_ = tol; }
+  void setPreconditioner(Preconditioner p) {
+    preconditioner_ = p;
+    have_preconditioner_ = false;
+  }
   // Assembles and solves; writes P into ps.p for real particles and their images.
   // `same_layout`: the unknowns are the same particles in the same order as last time.
   PressureStats solve(ParticleSet& ps, const NeighborList& nl, const PressureInput& in,
@@ -74,6 +82,8 @@ class PressureSolver {
   Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> matrix() const;
 
   double tolerance_ = 1e-8;
+  Preconditioner preconditioner_ = Preconditioner::multigrid;
+  AmgPreconditioner amg_;
   int fresh_iterations_ = 0;  // iterations right after the last factorisation
   bool have_preconditioner_ = false;
   Eigen::IncompleteLUT<double> ilu_;

@@ -137,6 +137,11 @@ struct Method {
   // paper's single projection. Default 2 (the paper's case at 0.5 mm ran from 0.0525 s to
   // past 0.06 s before its density drifted; see README).
   int coupling_passes = 2;
+  // isph: preconditioner of the pressure equation's BiCGSTAB: smoothed-aggregation multigrid
+  // (its iterations stay nearly flat as the particle count grows) or the incomplete LU of
+  // the solver before it (kept to measure against).
+  enum class PressureSolver { multigrid, ilu };
+  PressureSolver pressure_solver = PressureSolver::multigrid;
   // wcsph: artificial sound speed c0 (m/s); 0 picks 10 U_ref from the scene's known speeds.
   Real sound_speed = 0;
   Real density_diffusion = 0.1;  // wcsph: delta of delta-SPH (Antuono et al. 2010)

@@ -50,17 +50,21 @@ namespace mitralsph {
 
 Mat2 artificialStress(const Mat2& sigma, Real rho, Real eps) {
   if (eps == 0) return Mat2::Zero();
+  // Principal axes at theta = atan2(2 sxy, sxx - syy) / 2, from the double angle without
+  // trigonometry (cos^2, sin^2 and cos sin of theta are all the rotation needs; the sub-steps
+  // call this for every solid particle thousands of times per fluid step).
   const Real sxx = sigma(0, 0), syy = sigma(1, 1), sxy = 0.5 * (sigma(0, 1) + sigma(1, 0));
-  const Real theta = 0.5 * std::atan2(2 * sxy, sxx - syy);
-  const Real c = std::cos(theta), s = std::sin(theta);
-  const Real p1 = c * c * sxx + 2 * c * s * sxy + s * s * syy;  // along (c, s)
-  const Real p2 = s * s * sxx - 2 * c * s * sxy + c * c * syy;  // along (-s, c)
+  const Real mean = 0.5 * (sxx + syy), half = 0.5 * (sxx - syy);
+  const Real radius = std::sqrt(half * half + sxy * sxy);
+  const Real cos2 = radius > 0 ? half / radius : 1, sin2 = radius > 0 ? sxy / radius : 0;
+  const Real cc = 0.5 * (1 + cos2), ss = 0.5 * (1 - cos2), cs = 0.5 * sin2;
+  const Real p1 = mean + radius, p2 = mean - radius;  // along (c, s) and (-s, c)
   const Real k = -eps / (rho * rho);
   const Real r1 = p1 > 0 ? k * p1 : 0, r2 = p2 > 0 ? k * p2 : 0;
   Mat2 R;
-  R(0, 0) = c * c * r1 + s * s * r2;
-  R(1, 1) = s * s * r1 + c * c * r2;
-  R(0, 1) = R(1, 0) = c * s * (r1 - r2);
+  R(0, 0) = cc * r1 + ss * r2;
+  R(1, 1) = ss * r1 + cc * r2;
+  R(0, 1) = R(1, 0) = cs * (r1 - r2);
   return R;
 }
 

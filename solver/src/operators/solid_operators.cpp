@@ -4,11 +4,34 @@
 
 namespace mitralsph {
 
-void computeKernelCorrection(const ParticleSet& ps, const NeighborList& nl, std::vector<Mat2>& B) {
-  const Index n = ps.n_real;
-  B.assign(n, Mat2::Identity());
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (Index i = 0; i < n; ++i) {
+namespace {
+
+// The rows an operator computes: every real particle, or the given elastic ones (the outputs
+// then sized for all real particles but written only there).
+struct Rows {
+  const std::vector<Index>* list;
+  Index n;
+  Index count() const { return list ? static_cast<Index>(list->size()) : n; }
+  Index operator[](Index r) const { return list ? (*list)[r] : r; }
+};
+
+template <class T>
+void prepare(std::vector<T>& out, Index n, const T& value, const std::vector<Index>* rows) {
+  if (rows)
+    out.resize(n);
+  else
+    out.assign(n, value);
+}
+
+}  // namespace
+
+void computeKernelCorrection(const ParticleSet& ps, const NeighborList& nl, std::vector<Mat2>& B,
+                             const std::vector<Index>* rows) {
+  const Rows R{rows, ps.n_real};
+  prepare(B, ps.n_real, Mat2(Mat2::Identity()), rows);
+#pragma omp parallel for schedule(static) if (R.count() > 2048)
+  for (Index r = 0; r < R.count(); ++r) {
+    const Index i = R[r];
     if (ps.kind[i] != Kind::elastic) continue;
     Mat2 M = Mat2::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
@@ -17,17 +40,18 @@ void computeKernelCorrection(const ParticleSet& ps, const NeighborList& nl, std:
       M += ps.m[j] / ps.rho[j] * (-nl.rij[k]) * (nl.F[k] * nl.rij[k]).transpose();
     }
     // |det M| ~ 1 inside a body; below 1e-3 the inverse would amplify noise, not correct it.
-    if (std::abs(M.determinant()) > 1e-3) B[i] = M.inverse();
+    B[i] = std::abs(M.determinant()) > 1e-3 ? Mat2(M.inverse()) : Mat2(Mat2::Identity());
   }
 }
 
 void computeSolidVelocityGradient(const ParticleSet& ps, const NeighborList& nl,
                                   const std::vector<Vec2>& v, const std::vector<Mat2>& B,
-                                  std::vector<Mat2>& L) {
-  const Index n = ps.n_real;
-  L.assign(n, Mat2::Zero());
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (Index i = 0; i < n; ++i) {
+                                  std::vector<Mat2>& L, const std::vector<Index>* rows) {
+  const Rows R{rows, ps.n_real};
+  prepare(L, ps.n_real, Mat2(Mat2::Zero()), rows);
+#pragma omp parallel for schedule(static) if (R.count() > 2048)
+  for (Index r = 0; r < R.count(); ++r) {
+    const Index i = R[r];
     if (ps.kind[i] != Kind::elastic) continue;
     Mat2 G = Mat2::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
@@ -57,20 +81,20 @@ void computeSolidDensityRate(const ParticleSet& ps, const NeighborList& nl,
 }
 
 void computeStressDivergence(const ParticleSet& ps, const NeighborList& nl,
-                             const std::vector<Mat2>& sigma, const std::vector<Mat2>& B,
-                             const std::vector<Mat2>& R, const ArtificialStressParams& as,
-                             std::vector<Vec2>& accel) {
-  const Index n = ps.n_real;
-  accel.assign(n, Vec2::Zero());
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (Index i = 0; i < n; ++i) {
+                             const std::vector<Mat2>& sigma_B, const std::vector<Mat2>& R,
+                             const ArtificialStressParams& as, std::vector<Vec2>& accel,
+                             const std::vector<Index>* rows) {
+  const Rows Rw{rows, ps.n_real};
+  prepare(accel, ps.n_real, Vec2(Vec2::Zero()), rows);
+#pragma omp parallel for schedule(static) if (Rw.count() > 2048)
+  for (Index r = 0; r < Rw.count(); ++r) {
+    const Index i = Rw[r];
     if (ps.kind[i] != Kind::elastic) continue;
-    const Mat2 si = sigma[i] * B[i] / (ps.rho[i] * ps.rho[i]);
     Vec2 a = Vec2::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.j[k];
       if (!sameSolid(ps, i, j)) continue;
-      Mat2 pair = si + sigma[j] * B[j] / (ps.rho[j] * ps.rho[j]);
+      Mat2 pair = sigma_B[i] + sigma_B[j];
       if (as.inv_W_dx > 0) {
         const Real f = nl.W[k] * as.inv_W_dx;
         Real fn = 1;
@@ -87,6 +111,17 @@ void computeStressDivergence(const ParticleSet& ps, const NeighborList& nl,
       a += ps.m[j] * pair * (nl.F[k] * nl.rij[k]);
     }
     accel[i] = a;
+  }
+}
+
+void computeCorrectedStress(const ParticleSet& ps, const std::vector<Mat2>& sigma,
+                            const std::vector<Mat2>& B, std::vector<Mat2>& sigma_B,
+                            const std::vector<Index>* rows) {
+  const Rows Rw{rows, ps.n_real};
+  prepare(sigma_B, ps.n_real, Mat2(Mat2::Zero()), rows);
+  for (Index r = 0; r < Rw.count(); ++r) {
+    const Index i = Rw[r];
+    if (ps.kind[i] == Kind::elastic) sigma_B[i] = sigma[i] * B[i] / (ps.rho[i] * ps.rho[i]);
   }
 }
 

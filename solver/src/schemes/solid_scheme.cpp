@@ -84,7 +84,10 @@ StepReport SolidScheme::step(World& w, Real dt, bool want_forces) {
   }
 
   // 3. Momentum (Eqs. 3, 16, with the correction B): du/dt = div(sigma) / rho + g.
-  if (any_updated_) computeStressDivergence(ps, nl, sigma_, B_, R_, as_, accel_);
+  if (any_updated_) {
+    computeCorrectedStress(ps, sigma_, B_, sigma_B_);
+    computeStressDivergence(ps, nl, sigma_B_, R_, as_, accel_);
+  }
 
   // Total-Lagrangian bodies, phases 1-3 on the reference configuration.
   if (any_total_) totalLagrangianForce(w);

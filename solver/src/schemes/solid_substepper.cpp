@@ -93,20 +93,21 @@ void SolidSubstepper::refreshPairs(const World& w) {
 // positions) and the artificial stress, from the current stress.
 void SolidSubstepper::stressDivergence(World& w) {
   const ParticleSet& ps = w.ps;
-  sigma_.assign(ps.n_real, Mat2::Zero());
-  R_.assign(ps.n_real, Mat2::Zero());
+  sigma_.resize(ps.n_real);  // read only at elastic rows, all written here
+  R_.resize(ps.n_real);
   for (Index i : solid_) {
     sigma_[i] = w.solid.S[i].inPlane();
     // Tensile instability depends on the total stress, the projection's pressure included.
     R_[i] = artificialStress(sigma_[i] - ps.p[i] * Mat2::Identity(), ps.rho[i], eps_[ps.body[i]]);
   }
-  computeStressDivergence(ps, nl_, sigma_, B_, R_, as_, accel_);
+  computeCorrectedStress(ps, sigma_, B_, sigma_B_, &solid_);
+  computeStressDivergence(ps, nl_, sigma_B_, R_, as_, accel_, &solid_);
 }
 
 const std::vector<Vec2>& SolidSubstepper::elasticAcceleration(World& w) {
   buildPairs(w);
   refreshPairs(w);
-  computeKernelCorrection(w.ps, nl_, B_);
+  computeKernelCorrection(w.ps, nl_, B_, &solid_);
   stressDivergence(w);
   return accel_;
 }
@@ -130,8 +131,8 @@ void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector
     if (s > 0) refreshPairs(w);
     // Stress first (Jaumann, Eqs. 5-7) from the velocity gradient at the sub-step's start,
     // then the momentum with the new stress: the symplectic order of SolidScheme.
-    computeKernelCorrection(ps, nl_, B_);
-    computeSolidVelocityGradient(ps, nl_, ps.v, B_, L_);
+    computeKernelCorrection(ps, nl_, B_, &solid_);
+    computeSolidVelocityGradient(ps, nl_, ps.v, B_, L_, &solid_);
     for (Index i : solid_) sol.S[i] = updateStress(sol.S[i], L_[i], G_[ps.body[i]], dts);
     stressDivergence(w);
     for (Index i : solid_) {

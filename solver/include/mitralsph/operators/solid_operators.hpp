@@ -2,7 +2,10 @@
 // SPH operators of the elastic solid. Each loops over the real particles i, writes one output
 // array, and sees only the neighbours j that are real elastic particles of i's own body: two
 // bodies (or a body and the fluid) interact only through the coupling, never through stress.
-// Entries of particles that are not elastic are set to zero.
+// Entries of particles that are not elastic are set to zero. `rows` (optional) lists the
+// elastic particles to compute, as the solid's sub-steps do thousands of times per fluid step
+// for a body that is a few percent of the particles: the outputs are then sized for every
+// real particle but written only at those rows.
 #include <vector>
 
 #include "mitralsph/materials/elastic_solid.hpp"
@@ -18,7 +21,8 @@ inline bool sameSolid(const ParticleSet& ps, Index i, Index j) {
 // Kernel-gradient correction (Bonet & Lok 1999): B_a = (sum_b V_b (x_b - x_a) (x)
 // grad_a W_ab)^-1, V_b = m_b / rho_b, over the body's own particles; the identity where that
 // sum is singular (fewer than two non-collinear neighbours). B_a = I inside a full lattice.
-void computeKernelCorrection(const ParticleSet& ps, const NeighborList& nl, std::vector<Mat2>& B);
+void computeKernelCorrection(const ParticleSet& ps, const NeighborList& nl, std::vector<Mat2>& B,
+                             const std::vector<Index>* rows = nullptr);
 
 // Corrected velocity gradient, L_ij = du_i/dx_j: L_a = (sum_b V_b (u_b - u_a) (x)
 // grad_a W_ab) B_a. Exact for a linear velocity field whatever the neighbourhood, so the free
@@ -26,7 +30,7 @@ void computeKernelCorrection(const ParticleSet& ps, const NeighborList& nl, std:
 // the bending strain rate) get the right stress rate.
 void computeSolidVelocityGradient(const ParticleSet& ps, const NeighborList& nl,
                                   const std::vector<Vec2>& v, const std::vector<Mat2>& B,
-                                  std::vector<Mat2>& L);
+                                  std::vector<Mat2>& L, const std::vector<Index>* rows = nullptr);
 
 // Continuity, drho_a/dt = rho_a sum_b V_b (u_a - u_b) . grad_a W_ab (as Eq. 19), own body only.
 void computeSolidDensityRate(const ParticleSet& ps, const NeighborList& nl,
@@ -47,11 +51,17 @@ struct ArtificialStressParams {
 // grad_a W_ab, with the correction B of each side (B = I: Eq. 16 as printed). The pair term
 // stays antisymmetric, so momentum is conserved; the correction makes the divergence of a
 // linear stress field exact at free surfaces too.
-// sigma = -p I + S (in plane), minus the artificial viscosity m_b Pi_ab grad_a W_ab. `sigma`
-// and `R` are per real particle.
+// sigma = -p I + S (in plane), minus the artificial viscosity m_b Pi_ab grad_a W_ab.
+// `sigma_B` (sigma_a B_a / rho_a^2, computeCorrectedStress) and `R` are per real particle:
+// the particle's factor is formed once, not once per pair.
 void computeStressDivergence(const ParticleSet& ps, const NeighborList& nl,
-                             const std::vector<Mat2>& sigma, const std::vector<Mat2>& B,
-                             const std::vector<Mat2>& R, const ArtificialStressParams& as,
-                             std::vector<Vec2>& accel);
+                             const std::vector<Mat2>& sigma_B, const std::vector<Mat2>& R,
+                             const ArtificialStressParams& as, std::vector<Vec2>& accel,
+                             const std::vector<Index>* rows = nullptr);
+
+// sigma_B_a = sigma_a B_a / rho_a^2, the particle's factor in computeStressDivergence.
+void computeCorrectedStress(const ParticleSet& ps, const std::vector<Mat2>& sigma,
+                            const std::vector<Mat2>& B, std::vector<Mat2>& sigma_B,
+                            const std::vector<Index>* rows = nullptr);
 
 }  // namespace mitralsph

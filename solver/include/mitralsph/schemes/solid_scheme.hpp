@@ -60,7 +60,7 @@ class SolidScheme {
   Real c_max_ = 0;
   ArtificialStressParams as_;
   // Per-step scratch.
-  std::vector<Mat2> B_, L_, sigma_, R_;
+  std::vector<Mat2> B_, L_, sigma_, sigma_B_, R_;
   std::vector<Real> drho_;
   std::vector<Vec2> accel_;
   ReferenceGradient ref_;

@@ -61,7 +61,7 @@ class SolidSubstepper {
   NeighborList nl_;           // same-body elastic pairs within 2 h_s (plus a skin), all real rows
   std::vector<Index> solid_;  // indices of the elastic particles
   std::vector<Vec2> xs_;      // scratch: their positions
-  std::vector<Mat2> B_, L_, sigma_, R_;
+  std::vector<Mat2> B_, L_, sigma_, sigma_B_, R_;
   std::vector<Vec2> accel_, vsum_;
 };
 

@@ -208,11 +208,19 @@ void AmgPreconditioner::build(const MatrixView& A) {
 }
 
 void AmgPreconditioner::updateFine(const MatrixView& A) {
-  if (levels_.empty() || used_ == 0 || A.rows() != levels_[0].A.rows) {
+  if (levels_.empty() || A.rows() != levels_[0].A.rows) {
     build(A);  // no hierarchy to keep (or it does not fit)
     return;
   }
   Level& F = levels_[0];
+  if (used_ == 0) {
+    // A small system is one dense LU (of the matrix it was built for, with that matrix's
+    // row scaling): an exact inverse of a nearby matrix, kept until the iterations double.
+    // Refactorising it every step made the 260-unknown channel four times slower.
+    F.A = CsrRef{static_cast<int>(A.rows()), static_cast<int>(A.cols()), A.outerIndexPtr(),
+                 A.innerIndexPtr(), A.valuePtr()};
+    return;
+  }
   F.A = CsrRef{static_cast<int>(A.rows()), static_cast<int>(A.cols()), A.outerIndexPtr(),
                A.innerIndexPtr(), A.valuePtr()};
   diagonal(F.A, nullptr, row_scale_);

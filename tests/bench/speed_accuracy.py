@@ -58,6 +58,13 @@ F0_WOM, T_WOM = 2e-3, 0.1
 # Taylor-Green at Re = U L / nu = 100 on the unit box.
 TG_U, TG_NU, TG_END = 1.0, 0.01, 1.0
 
+# The schemes and options the ladders and throughput runs compare: ISPH with its default
+# pressure solver (multigrid-preconditioned BiCGSTAB), ISPH with the incomplete LU it had
+# before, and WCSPH.
+METHODS = {"isph": {"scheme": "isph"},
+           "isph-ilu": {"scheme": "isph", "pressure_solver": "ilu"},
+           "wcsph": {"scheme": "wcsph"}}
+
 
 def poiseuille(y, t, terms=200, gap=L, nu=NU, force=F_POIS):
     """Start-up of plane Poiseuille flow between walls at y = 0 and y = gap (Morris et al. 1997)."""
@@ -104,7 +111,7 @@ def channel_scene(across, force, end, interval, scheme, length_dx=10, gap=L, nu=
                    "top": {"type": "wall", "velocity": 0.0}},
         "bodies": [], "resolution": {"dx": dx},
         "time": {"end": end, "output_interval": interval},
-        "method": {"scheme": scheme},
+        "method": dict(METHODS[scheme]),
     }
 
 
@@ -117,7 +124,7 @@ def tg_scene(n, scheme, end=TG_END, interval=0.1):
                    "bottom": periodic, "top": periodic},
         "bodies": [], "resolution": {"dx": 1.0 / n},
         "time": {"end": end, "output_interval": interval},
-        "method": {"scheme": scheme},
+        "method": dict(METHODS[scheme]),
     }
 
 
@@ -208,7 +215,7 @@ def accuracy_ladders(args, work):
     }
     amp = womersley_amplitude()
     for case, ladder in ladders.items():
-        for scheme in ("isph", "wcsph"):
+        for scheme in ("isph", "isph-ilu", "wcsph"):
             for n in ladder:
                 name = "%s_%s_%d" % (case, scheme, n)
                 if case == "poiseuille":
@@ -225,7 +232,7 @@ def accuracy_ladders(args, work):
                     row = {"case": case, "scheme": scheme, "resolution": n, "threads": 1}
                     row.update(r)
                     rows.append(row)
-                    print("%-12s %-5s %4d: FAILED: %s" % (case, scheme, n, r["failed"]),
+                    print("%-12s %-8s %4d: FAILED: %s" % (case, scheme, n, r["failed"]),
                           file=sys.stderr)
                     continue
                 fr = list(frames(path))
@@ -248,7 +255,7 @@ def accuracy_ladders(args, work):
                 row.update(r)
                 row.update(err)
                 rows.append(row)
-                print("%-12s %-5s %4d: %7d particles %6d steps %8.2f s  %.3g p-steps/s  "
+                print("%-12s %-8s %4d: %7d particles %6d steps %8.2f s  %.3g p-steps/s  "
                       "error %.4f%%" % (case, scheme, n, r["particles"], r["steps"], r["wall_s"],
                                         r["particle_steps_per_s"], 100 * row["error"]),
                       file=sys.stderr)
@@ -258,7 +265,7 @@ def accuracy_ladders(args, work):
 def throughput(args, work):
     rows = []
     sizes = [50, 100, 128] if args.quick else [50, 100, 128, 200]
-    for scheme in ("wcsph", "isph"):
+    for scheme in ("wcsph", "isph", "isph-ilu"):
         for n in sizes:
             scene_path = os.path.join(work, "tg_profile_%s_%d.json" % (scheme, n))
             with open(scene_path, "w") as f:
@@ -273,9 +280,10 @@ def throughput(args, work):
                                       "--threads", str(threads)], cpus)
                 r = json.loads(out.strip().splitlines()[-1])
                 r["case"] = "taylor_green_box"
+                r["scheme"] = scheme  # the option too ("isph-ilu"), not only the scheme
                 r["resolution"] = n
                 rows.append(r)
-                print("profile %-5s %3d^2 %d thread(s): %.3g particle-steps/s, %.0f B/particle "
+                print("profile %-8s %3d^2 %d thread(s): %.3g particle-steps/s, %.0f B/particle "
                       "(structures), %.0f B/particle (peak RSS), %.1f pressure iterations" %
                       (scheme, n, threads, r["particle_steps_per_s"],
                        r["bytes"]["per_particle_structures"], r["bytes"]["per_particle_peak_rss"],
@@ -505,6 +513,9 @@ def write_peer_table(table, note, path):
     print("\n".join(lines))
 
 
+LABELS = {"isph": "ISPH (multigrid)", "isph-ilu": "ISPH (incomplete LU)", "wcsph": "WCSPH"}
+
+
 def charts(ladder, prof, img_dir, machine, channel=()):
     import matplotlib
     matplotlib.use("Agg")
@@ -515,14 +526,14 @@ def charts(ladder, prof, img_dir, machine, channel=()):
              ("taylor_green", "Taylor-Green Re 100 (L1 error of |u| at t = 1 s)")]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     for ax, (case, title) in zip(axes, cases):
-        for scheme, style in (("isph", "o-"), ("wcsph", "s--")):
+        for scheme, style in (("isph", "o-"), ("isph-ilu", "^:"), ("wcsph", "s--")):
             rs = sorted((r for r in ladder if r["case"] == case and r["scheme"] == scheme
                          and "failed" not in r),
                         key=lambda r: r["resolution"])
             if not rs:
                 continue
             ax.loglog([r["wall_s"] for r in rs], [100 * r["error"] for r in rs], style,
-                      label=scheme.upper())
+                      label=LABELS[scheme])
             for r in rs:
                 ax.annotate(str(r["resolution"]), (r["wall_s"], 100 * r["error"]), fontsize=7,
                             textcoords="offset points", xytext=(3, 3))
@@ -537,14 +548,14 @@ def charts(ladder, prof, img_dir, machine, channel=()):
     p1 = os.path.join(img_dir, "error_vs_wall_time.png")
     fig.savefig(p1, dpi=110)
     fig, ax = plt.subplots(figsize=(7, 4.4))
-    for scheme in ("wcsph", "isph"):
+    for scheme in ("wcsph", "isph", "isph-ilu"):
         for threads, style in ((1, "o-"), (2, "s--")):
             rs = sorted((r for r in prof if r["scheme"] == scheme and r["threads"] == threads),
                         key=lambda r: r["particles"])
             if rs:
                 ax.semilogx([r["particles"] for r in rs], [r["particle_steps_per_s"] / 1e6
                                                            for r in rs], style,
-                            label="%s, %d thread%s" % (scheme.upper(), threads,
+                            label="%s, %d thread%s" % (LABELS[scheme], threads,
                                                        "" if threads == 1 else "s"))
     for scheme, color in (("wcsph", "C0"), ("isph", "C2")):
         for threads, marker in ((1, "*"), (2, "P")):

@@ -28,7 +28,14 @@ using namespace mitralsph;
 
 namespace {
 
+// The peak resident set of this program's image (VmHWM; reset by exec). getrusage's
+// ru_maxrss is not: it keeps the peak of the process before exec, so under a Python harness
+// that forked us it read the interpreter's ~100 MB and the figure above the start came out 0.
 double peakRssBytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::atof(line.c_str() + 6);
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return 1024.0 * static_cast<double>(u.ru_maxrss);

@@ -31,8 +31,8 @@ class AmgPreconditioner {
   AmgPreconditioner() = default;
 
   // Builds the hierarchy for A, which must outlive the use of solve(): the finest level
-  // works on A itself. Storage is kept from one build to the next (no allocation once the
-  // sizes have settled).
+  // works on A itself. The levels keep their storage from one build to the next; the
+  // build's own scratch is given back at its end.
   void build(const MatrixView& A);
 
   // Keeps the coarse levels and puts A (same unknowns, new values or neighbours) on the
@@ -48,21 +48,6 @@ class AmgPreconditioner {
   // Nonzeros of all levels over the finest's (the cycle's cost in fine-level mat-vecs).
   double operatorComplexity() const;
   std::size_t memoryBytes() const;
-
-  // Eigen's preconditioner interface (the hierarchy is built by build(), not here).
-  template <class M>
-  AmgPreconditioner& analyzePattern(const M&) {
-    return *this;
-  }
-  template <class M>
-  AmgPreconditioner& factorize(const M&) {
-    return *this;
-  }
-  template <class M>
-  AmgPreconditioner& compute(const M&) {
-    return *this;
-  }
-  Eigen::ComputationInfo info() const { return Eigen::Success; }
 
   // theta of the strength test on the scaled matrix: a Laplacian row of the pressure
   // equation spreads its diagonal over ~20 neighbours, so 0.08 keeps the nearest ring.

@@ -93,7 +93,6 @@ class AmgPreconditioner {
   std::vector<char> flag_, flag_c_;
   Eigen::MatrixXd coarse_matrix_;
   Eigen::PartialPivLU<Eigen::MatrixXd> coarse_;
-  mutable Eigen::VectorXd coarse_x_;
   double fine_nonzeros_ = 0, all_nonzeros_ = 0;
 };
 

@@ -10,6 +10,7 @@
 #include "mitralsph/operators/fluid_operators.hpp"
 #include "mitralsph/operators/particle_shifting.hpp"
 #include "mitralsph/schemes/solid_substepper.hpp"
+#include "mitralsph/sim/time_step.hpp"
 
 namespace mitralsph {
 
@@ -35,6 +36,7 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   //    set at the end of the previous step.
   if (w.step == 0) prepareOpenBoundaries(w.open, ps, w.t, w.solid.empty());
   w.rebuildNeighbourhood();
+  relaxation_dt_ = referenceTimeStep(w);
   const NeighborList& nl = w.nl;
   const Index n = ps.n_real;
   if (solid_) {
@@ -171,7 +173,14 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   in.dt = dt;
   in.eta2 = w.eta2();
   in.g = g;
-  in.relaxation = w.scene.method.density_relaxation;
+  // The density error's share per step: the paper corrects all of it in every step (1). Its
+  // correcting velocity, dt grad(p) / rho with p ~ (rho0 - rho) / dt^2, grows like 1/dt at a
+  // fixed error, so a step shorter than the CFL limit's made the coupled leaflet less stable
+  // (CFL 0.05 at the test resolution: blow-up at t = 0.085 s). Weighted by dt / dt_ref, the
+  // error is corrected over the reference step's time whatever the step (a relaxation in
+  // time); at the default CFL it is the paper's 1 but on the steps shortened to land on an
+  // output.
+  in.relaxation = w.scene.method.density_relaxation * std::min<Real>(1, dt / relaxation_dt_);
   in.drho = &drho_;
   in.dirichlet = &dirichlet_;
   in.accel = &accel_;

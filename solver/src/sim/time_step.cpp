@@ -18,12 +18,14 @@ Real speedBound(const World& w) {
   return u;
 }
 
-TimeStepLimits stableTimeStep(const World& w) {
+namespace {
+
+TimeStepLimits limitsAt(const World& w, Real cfl) {
   constexpr Real inf = std::numeric_limits<Real>::infinity();
   TimeStepLimits L;
   const Real h = w.disc.h;
   const Real u = speedBound(w);
-  L.cfl = u > 0 ? w.scene.time.cfl * h / u : inf;
+  L.cfl = u > 0 ? cfl * h / u : inf;
   const Real nu = w.scene.fluid ? w.scene.fluid->viscosity / w.scene.fluid->density : 0;
   L.viscous = nu > 0 ? 0.125 * h * h / nu : inf;
   const Real a = w.scene.body_force.maxMagnitude();
@@ -33,6 +35,16 @@ TimeStepLimits stableTimeStep(const World& w) {
   if (L.force < L.dt) L.dt = L.force, L.binding = "body_force";
   if (!std::isfinite(L.dt)) L.dt = w.scene.time.output_interval, L.binding = "output_interval";
   return L;
+}
+
+}  // namespace
+
+TimeStepLimits stableTimeStep(const World& w) {
+  return limitsAt(w, w.scene.time.cfl);
+}
+
+Real referenceTimeStep(const World& w) {
+  return limitsAt(w, kReferenceCfl).dt;
 }
 
 }  // namespace mitralsph

@@ -124,8 +124,10 @@ struct Method {
   // buffer and fluid lattices meet; it blew up at t = 0.045 s on the paper's channel.
   enum class PressureGradient { symmetric, difference };
   PressureGradient pressure_gradient = PressureGradient::difference;
-  Real shifting = 2;            // Lind et al. 2012 coefficient A; 0: off (the paper)
-  Real density_relaxation = 1;  // weight of (rho0 - rho) in the PPE source; 1: the paper
+  Real shifting = 2;  // Lind et al. 2012 coefficient A; 0: off (the paper)
+  // Weight of (rho0 - rho) in the PPE source per reference step (CFL 0.2; a shorter step takes
+  // the share dt / dt_ref: IsphScheme); 1: the paper.
+  Real density_relaxation = 1;
   // Elastic bodies in a fluid: sub-cycle the solid's explicit stress update inside each fluid
   // step (automatic), or step fluid and solid together at the solid's limit (off: one
   // pressure projection per solid step, the reference the sub-cycling is measured against).

@@ -37,6 +37,7 @@ class IsphScheme {
 
  private:
   Real mu_, rho0_;
+  Real relaxation_dt_ = 0;  // referenceTimeStep at the step's start: the density error's time
   PressureSolver pressure_;
   std::unique_ptr<SolidSubstepper> solid_;
   std::vector<Real> body_density_, rest_;

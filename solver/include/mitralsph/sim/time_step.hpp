@@ -18,4 +18,9 @@ struct TimeStepLimits {
 Real speedBound(const World& w);
 TimeStepLimits stableTimeStep(const World& w);
 
+// The step the same limits allow at the reference CFL number 0.2 (the default). The
+// projection corrects a density error over this time, whatever step it takes (IsphScheme).
+inline constexpr Real kReferenceCfl = 0.2;
+Real referenceTimeStep(const World& w);
+
 }  // namespace mitralsph

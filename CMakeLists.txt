@@ -10,6 +10,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# sqrt without errno (nothing reads it): otherwise a sqrt is a possible library call that
+# "clobbers memory", and no pair loop that takes a distance can be vectorised.
+add_compile_options(-fno-math-errno)
 
 option(MITRALSPH_BUILD_TESTS "Build the test suites" ON)
 option(MITRALSPH_BUILD_SERVER "Build the HTTP server" ON)

@@ -3,6 +3,7 @@
 // is the identity), dW/dr against a finite difference of W, and the compact support 2h.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -169,6 +170,35 @@ TEST_P(KernelTest, SupportIsTwoHAndWVanishesBeyond) {
           EXPECT_EQ(k.W(f * k.support()), 0) << "r = " << f << " * 2h";
           EXPECT_EQ(k.dWdr(f * k.support()), 0) << "r = " << f << " * 2h";
         }
+      },
+      c.kernel);
+}
+
+// pairValues (the branch-free W and F = (dW/dr) / r of the neighbour loops) is W and dWdr / r,
+// on both pieces of the cubic spline, at their joint q = 1, at the origin and beyond 2h.
+TEST_P(KernelTest, PairValuesAreWAndDWdrOverR) {
+  const Case c = kase();
+  std::visit(
+      [&](const auto& k) {
+        const Real W0 = k.W(0), F_scale = std::abs(k.dWdr(k.h())) / k.h();
+        Real worst_W = 0, worst_F = 0;
+        for (int i = 0; i <= 500; ++i) {
+          const Real r = i * 1.25 * k.support() / 500;  // q = 0 ... 2.5, q = 1 at i = 200
+          Real W = -1, F = -1;
+          k.pairValues(r, W, F);
+          const Real F_ref = r > 0 ? k.dWdr(r) / r : 0;
+          worst_W = std::max(worst_W, std::abs(W - k.W(r)) / W0);
+          if (r > 0) worst_F = std::max(worst_F, std::abs(F - F_ref) / F_scale);
+          if (r == 0) EXPECT_EQ(F, 0) << "a coincident pair has no gradient";
+          if (r >= k.support()) {
+            EXPECT_EQ(W, 0) << "r/h = " << r / k.h();
+            EXPECT_EQ(F, 0) << "r/h = " << r / k.h();
+          }
+        }
+        std::printf("[%s] max |pairValues - (W, dWdr/r)|: W %.1e W(0), F %.1e |F(h)|\n",
+                    c.name.c_str(), worst_W, worst_F);
+        EXPECT_LT(worst_W, 1e-13);
+        EXPECT_LT(worst_F, 1e-12);
       },
       c.kernel);
 }

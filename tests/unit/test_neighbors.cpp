@@ -81,7 +81,9 @@ TEST_P(NeighborSearch, MatchesBruteForce) {
             EXPECT_TRUE(got.insert(j).second) << "duplicate neighbour " << j << " of " << i;
             const Vec2 d = x[i] - x[j];
             EXPECT_EQ(nl.rij[q], d) << i << "-" << j;
-            EXPECT_DOUBLE_EQ(nl.W[q], k.W(d.norm())) << i << "-" << j;
+            // The list caches the branch-free pairValues form of W (the same polynomial
+            // regrouped: rounding apart, KernelTest.PairValuesAreWAndDWdrOverR).
+            EXPECT_NEAR(nl.W[q], k.W(d.norm()), 1e-14 * k.W(0)) << i << "-" << j;
             if (d.norm() > 0)
               EXPECT_NEAR(nl.F[q], k.dWdr(d.norm()) / d.norm(), 1e-12 * std::abs(nl.F[q]))
                   << i << "-" << j;

@@ -8,11 +8,17 @@ namespace mitralsph {
 
 namespace {
 
-// W_ij and F_ij = (dW/dr)/r of one pair at distance r (F = 0 at r = 0).
+// W and F of the pairs [b, e) from their cached r_ij: a flat loop that the compiler vectorises
+// (a sqrt and a division per pair; nested inside the loop over i it stays scalar).
 template <class K>
-inline void pairValues(const K& kernel, Real r, Real& W, Real& F) {
-  W = kernel.W(r);
-  F = r > 0 ? kernel.dWdr(r) / r : 0;
+void pairValuesOf(const K& kernel, const NeighborList& nl, std::size_t b, std::size_t e,
+                  Real* W, Real* F) {
+  const Real* d = nl.rij.empty() ? nullptr : nl.rij[0].data();  // x, y per pair, interleaved
+#pragma omp simd
+  for (std::size_t k = b; k < e; ++k) {
+    const Real dx = d[2 * k], dy = d[2 * k + 1];
+    kernel.pairValues(std::sqrt(dx * dx + dy * dy), W[k], F[k]);
+  }
 }
 
 template <class K>
@@ -61,27 +67,27 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
       const Vec2 xi = x[i];
       for (const Index end = out.offset[i + 1]; k < end; ++k, ++q) {
         const Index j = found[q];
-        const Vec2 d = xi - x[j];
-        const Real r = std::sqrt(d.squaredNorm());
         out.j[k] = j;
-        out.rij[k] = d;
-        pairValues(kernel, r, out.W[k], out.F[k]);
+        out.rij[k] = xi - x[j];
       }
     }
+    pairValuesOf(kernel, out, out.offset[a], out.offset[b], out.W.data(), out.F.data());
   }
 }
 
 template <class K>
 void refresh(const std::vector<Vec2>& x, Index n_query, const K& kernel, NeighborList& nl) {
-#pragma omp parallel for schedule(static) if (n_query > kParallelThreshold)
-  for (Index i = 0; i < n_query; ++i) {
-    const Vec2 xi = x[i];
-    for (Index k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const Vec2 d = xi - x[nl.j[k]];
-      const Real r = d.norm();
-      nl.rij[k] = d;
-      pairValues(kernel, r, nl.W[k], nl.F[k]);
+  const bool parallel = n_query > kParallelThreshold;
+#pragma omp parallel if (parallel)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const Index a = static_cast<Index>(static_cast<long long>(n_query) * t / nt);
+    const Index b = static_cast<Index>(static_cast<long long>(n_query) * (t + 1) / nt);
+    for (Index i = a; i < b; ++i) {
+      const Vec2 xi = x[i];
+      for (Index k = nl.offset[i]; k < nl.offset[i + 1]; ++k) nl.rij[k] = xi - x[nl.j[k]];
     }
+    pairValuesOf(kernel, nl, nl.offset[a], nl.offset[b], nl.W.data(), nl.F.data());
   }
 }
 

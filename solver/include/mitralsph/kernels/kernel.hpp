@@ -11,6 +11,12 @@
 
 namespace mitralsph {
 
+// max(x, 0) as (x + |x|) / 2, exact in floating point, and compiled without a branch (GCC
+// turns std::max of doubles into one here, mispredicted at random across a kernel's pieces).
+inline Real positivePart(Real x) {
+  return 0.5 * (x + std::abs(x));
+}
+
 // Paper Eq. 10 (Monaghan & Lattanzio 1985), sigma = 10 / (7 pi h^2).
 class CubicSpline {
  public:
@@ -37,6 +43,18 @@ class CubicSpline {
     }
     return 0;
   }
+  // W(r) and F(r) = (dW/dr) / r of a pair (F = 0 at r = 0), without a branch: with
+  // a = max(2 - q, 0) and b = max(1 - q, 0), W = sigma (a^3 / 4 - b^3) and
+  // dW/dr = sigma / h (3 b^2 - 3 a^2 / 4), the two pieces of W and dWdr in one expression.
+  // (Per pair the q < 1 test is unpredictable; its mispredictions cost the neighbour
+  // loops more than the arithmetic.)
+  void pairValues(Real r, Real& W, Real& F) const {
+    const Real q = r * inv_h_;
+    const Real a = positivePart(2 - q), b = positivePart(1 - q);
+    W = sigma_ * (0.25 * a * a * a - b * b * b);
+    // At r = 0 the bracket is 3 - 3 = 0: dividing by 1 there keeps F = 0 without a branch.
+    F = sigma_ * inv_h_ * (3 * b * b - 0.75 * a * a) / (r + static_cast<Real>(r == 0));
+  }
 
  private:
   Real h_, inv_h_, sigma_;
@@ -62,6 +80,14 @@ class WendlandC2 {
     if (q >= 2) return 0;
     const Real a = 1 - 0.5 * q;
     return -5 * sigma_ * inv_h_ * q * a * a * a;
+  }
+  // W(r) and F(r) = (dW/dr) / r = -5 sigma / h^2 (1 - q/2)^3, without a branch or a division;
+  // F = 0 at r = 0 as for the cubic spline (a coincident pair has no direction).
+  void pairValues(Real r, Real& W, Real& F) const {
+    const Real q = r * inv_h_;
+    const Real a = positivePart(1 - 0.5 * q), a3 = a * a * a;
+    W = sigma_ * a3 * a * (1 + 2 * q);
+    F = -5 * sigma_ * inv_h_ * inv_h_ * a3 * static_cast<Real>(r > 0);
   }
 
  private:

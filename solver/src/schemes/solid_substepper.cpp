@@ -1,7 +1,5 @@
 #include "mitralsph/schemes/solid_substepper.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -44,110 +42,64 @@ SolidSubstepper::SolidSubstepper(const World& w) : kernel_(CubicSpline(1)) {
   as_.h = h_s_;
 }
 
-void SolidSubstepper::buildPairs(const World& w) {
-  const ParticleSet& ps = w.ps;
-  const Index n = ps.n_real;
-  solid_.clear();
-  xs_.clear();
-  for (Index i = 0; i < n; ++i)
-    if (ps.kind[i] == Kind::elastic) solid_.push_back(i), xs_.push_back(ps.x[i]);
-  const Real cut = kSkin * 2 * h_s_, cut2 = cut * cut;
-  cells_.build(xs_, static_cast<Index>(xs_.size()), cut);
-  nl_.offset.assign(n + 1, 0);
-  nl_.j.clear();
-  // Rows of non-elastic particles stay empty; elastic rows list same-body elastic particles.
-  std::size_t s = 0;
-  for (Index i = 0; i < n; ++i) {
-    if (s < solid_.size() && solid_[s] == i) {
-      const Vec2 xi = ps.x[i];
-      cells_.forEachNear(xi, [&](Index q) {
-        const Index j = solid_[q];
-        if (j != i && ps.body[j] == ps.body[i] && (xi - ps.x[j]).squaredNorm() < cut2)
-          nl_.j.push_back(j);
-      });
-      ++s;
-    }
-    nl_.offset[i + 1] = static_cast<Index>(nl_.j.size());
-  }
-  const std::size_t np = nl_.j.size();
-  nl_.rij.resize(np), nl_.W.resize(np), nl_.F.resize(np);
-}
-
-void SolidSubstepper::refreshPairs(const World& w) {
-  const ParticleSet& ps = w.ps;
-  std::visit(
-      [&](const auto& k) {
-        for (Index i : solid_)
-          for (Index p = nl_.begin(i); p < nl_.end(i); ++p) {
-            const Vec2 d = ps.x[i] - ps.x[nl_.j[p]];
-            const Real r = d.norm();
-            nl_.rij[p] = d;
-            nl_.W[p] = k.W(r);
-            nl_.F[p] = r > 0 ? k.dWdr(r) / r : 0;
-          }
-      },
-      kernel_);
-}
-
-// accel_ = div(S) / rho with the correction B_ (computed by the caller at the current
-// positions) and the artificial stress, from the current stress.
-void SolidSubstepper::stressDivergence(World& w) {
-  const ParticleSet& ps = w.ps;
-  sigma_.resize(ps.n_real);  // read only at elastic rows, all written here
-  R_.resize(ps.n_real);
-  for (Index i : solid_) {
-    sigma_[i] = w.solid.S[i].inPlane();
-    // Tensile instability depends on the total stress, the projection's pressure included.
-    R_[i] = artificialStress(sigma_[i] - ps.p[i] * Mat2::Identity(), ps.rho[i], eps_[ps.body[i]]);
-  }
-  computeCorrectedStress(ps, sigma_, B_, sigma_B_, &solid_);
-  computeStressDivergence(ps, nl_, sigma_B_, R_, as_, accel_, &solid_);
-}
-
 const std::vector<Vec2>& SolidSubstepper::elasticAcceleration(World& w) {
-  buildPairs(w);
-  refreshPairs(w);
-  computeKernelCorrection(w.ps, nl_, B_, &solid_);
-  stressDivergence(w);
-  return accel_;
+  gatherSolidPatch(w, G_, eps_, patch_);
+  // The artificial viscosity here sees the velocity the fluid saw over the last step (its
+  // average over the sub-steps), the sub-steps their own.
+  for (Index a = 0; a < patch_.size(); ++a) patch_.v[a] = w.ps.v[patch_.global[a]];
+  buildPatchPairs(kSkin * 2 * h_s_, cells_, patch_);
+  refreshPatchPairs(kernel_, as_, patch_);
+  patchKernelCorrection(patch_, B_);
+  stressDivergence();
+  accel_full_.resize(w.ps.n_real);  // read only at elastic rows
+  for (Index a = 0; a < patch_.size(); ++a) accel_full_[patch_.global[a]] = accel_[a];
+  return accel_full_;
+}
+
+// accel_ = div(S) / rho with the correction B_ at the current positions and the artificial
+// stress, from the current stress.
+void SolidSubstepper::stressDivergence() {
+  patchCorrectedStress(patch_, B_, sigma_B_);
+  patchArtificialStress(patch_, R_);
+  patchStressDivergence(patch_, sigma_B_, R_, as_, accel_);
 }
 
 void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector<Vec2>& held) {
-  // One thread for the sub-steps: a few hundred solid particles per sub-step are too little
-  // work to share out, and thousands of parallel regions per fluid step cost more than they
-  // save: on this 2-core machine under load, the leaflet test's scene at 2 threads had not
-  // finished its first fluid step after 90 s, against 1.1 s a step on one thread.
-  struct OneThread {
-    int saved = omp_get_max_threads();
-    OneThread() { omp_set_num_threads(1); }
-    ~OneThread() { omp_set_num_threads(saved); }
-  } one_thread;
-  ParticleSet& ps = w.ps;
-  SolidState& sol = w.solid;
+  // The pairs are elasticAcceleration's (built at x_n); the state is taken afresh, since a
+  // coupling pass restarts the solid from t with the projection's new pressure, and so is the
+  // pairs' geometry (a further pass would otherwise start from the last pass's last sub-step).
+  gatherSolidPatch(w, G_, eps_, patch_);
+  SolidPatch& P = patch_;
+  const Index n = P.size();
   const Real dts = dt / substeps;
-  vsum_.assign(ps.n_real, Vec2::Zero());
-  for (Index i : solid_) ps.v[i] = sol.v_end[i];
+  held_.resize(n);
+  for (Index a = 0; a < n; ++a) held_[a] = held[P.global[a]];
+  vsum_.assign(n, Vec2::Zero());
   for (int s = 0; s < substeps; ++s) {
-    if (s > 0) refreshPairs(w);
+    refreshPatchPairs(kernel_, as_, P);
     // Stress first (Jaumann, Eqs. 5-7) from the velocity gradient at the sub-step's start,
     // then the momentum with the new stress: the symplectic order of SolidScheme.
-    computeKernelCorrection(ps, nl_, B_, &solid_);
-    computeSolidVelocityGradient(ps, nl_, ps.v, B_, L_, &solid_);
-    for (Index i : solid_) sol.S[i] = updateStress(sol.S[i], L_[i], G_[ps.body[i]], dts);
-    stressDivergence(w);
-    for (Index i : solid_) {
-      if (sol.clamped[i]) {
-        ps.v[i] = Vec2::Zero();
+    patchKernelCorrection(P, B_);
+    patchVelocityGradient(P, B_, L_);
+    for (Index a = 0; a < n; ++a) P.S[a] = updateStress(P.S[a], L_[a], P.G[a], dts);
+    stressDivergence();
+    for (Index a = 0; a < n; ++a) {
+      if (P.clamped[a]) {
+        P.v[a] = Vec2::Zero();
         continue;
       }
-      ps.v[i] += dts * (accel_[i] + held[i]);
-      ps.x[i] += dts * ps.v[i];
-      vsum_[i] += ps.v[i];
+      P.v[a] += dts * (accel_[a] + held_[a]);
+      P.x[a] += dts * P.v[a];
+      vsum_[a] += P.v[a];
     }
   }
-  for (Index i : solid_) {
-    sol.v_end[i] = ps.v[i];
-    ps.v[i] = vsum_[i] / substeps;
+  ParticleSet& ps = w.ps;
+  for (Index a = 0; a < n; ++a) {
+    const Index i = P.global[a];
+    ps.x[i] = P.x[a];
+    w.solid.S[i] = P.S[a];
+    w.solid.v_end[i] = P.v[a];
+    ps.v[i] = vsum_[a] / substeps;
   }
 }
 

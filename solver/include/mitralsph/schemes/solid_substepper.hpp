@@ -17,8 +17,7 @@
 
 #include "mitralsph/materials/elastic_solid.hpp"
 #include "mitralsph/neighbors/cell_list.hpp"
-#include "mitralsph/neighbors/neighbor_list.hpp"
-#include "mitralsph/operators/solid_operators.hpp"
+#include "mitralsph/schemes/solid_patch.hpp"
 #include "mitralsph/sim/diagnosis.hpp"
 #include "mitralsph/sim/world.hpp"
 
@@ -49,20 +48,18 @@ class SolidSubstepper {
   std::optional<Diagnosis> check(const World& w) const;
 
  private:
-  void buildPairs(const World& w);
-  void refreshPairs(const World& w);
-  void stressDivergence(World& w);
+  void stressDivergence();  // accel_ from the patch's stress, B_ and pairs
 
   std::vector<Real> G_, eps_;  // per scene body
   Real h_s_ = 0, c_max_ = 0, dt_limit_ = 0;
   AnyKernel kernel_;
   ArtificialStressParams as_;
   CellList cells_;
-  NeighborList nl_;           // same-body elastic pairs within 2 h_s (plus a skin), all real rows
-  std::vector<Index> solid_;  // indices of the elastic particles
-  std::vector<Vec2> xs_;      // scratch: their positions
-  std::vector<Mat2> B_, L_, sigma_, sigma_B_, R_;
-  std::vector<Vec2> accel_, vsum_;
+  SolidPatch patch_;  // the elastic particles and their same-body pairs (plus a skin)
+  // Per patch particle.
+  std::vector<Mat2> B_, L_, sigma_B_, R_;
+  std::vector<Vec2> accel_, held_, vsum_;
+  std::vector<Vec2> accel_full_;  // per real particle: elasticAcceleration's answer
 };
 
 }  // namespace mitralsph

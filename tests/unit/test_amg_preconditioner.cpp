@@ -5,6 +5,7 @@
 // levels and a modest operator complexity. (Its use, BiCGSTAB iterations that stay flat on
 // the pressure equation, is tested in test_pressure_solver.cpp.)
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cstdio>
 #include <vector>
@@ -75,6 +76,29 @@ TEST(AmgPreconditioner, RebuildingForANewMatrixReusesItsStorage) {
   std::printf("rate 128^2 %.3f, 40^2 after it %.3f, 40^2 fresh %.3f\n", big, small, small_fresh);
   EXPECT_NEAR(small, small_fresh, 1e-12);
   EXPECT_EQ(amg.levels(), fresh.levels());
+}
+
+TEST(AmgPreconditioner, HybridSmootherOnTwoThreadsKeepsTheRate) {
+  // Above 2048 rows the cycle runs on the threads it is given, Gauss-Seidel within each
+  // thread's block of rows and Jacobi across blocks: the rate may lose a little at the block
+  // boundaries, not more, and the cycle stays one fixed operator (the same answer twice).
+  const Matrix A = laplacian5(256);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  AmgPreconditioner one;
+  const double rate1 = cycleRate(A, one);
+  omp_set_num_threads(2);
+  AmgPreconditioner two;
+  const double rate2 = cycleRate(A, two);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1, 1);
+  const Eigen::VectorXd first = two.solve(b);
+  const Eigen::VectorXd second = two.solve(b);
+  omp_set_num_threads(saved);
+  std::printf("256^2: residual factor per V-cycle, 1 thread %.4f, 2 threads %.4f\n", rate1,
+              rate2);
+  EXPECT_LT(rate2, 0.6);
+  EXPECT_LT(rate2, rate1 + 0.05);
+  EXPECT_EQ((first - second).norm(), 0);
 }
 
 }  // namespace

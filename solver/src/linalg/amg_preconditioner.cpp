@@ -1,7 +1,11 @@
 #include "mitralsph/linalg/amg_preconditioner.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+
+#include "mitralsph/core/types.hpp"
 
 namespace mitralsph {
 
@@ -133,7 +137,7 @@ void AmgPreconditioner::build(const MatrixView& A) {
     L.A = Ak;
     L.row_scale = scale;
     diagonal(Ak, scale, L.diag);
-    L.b.resize(Ak.rows), L.x.resize(Ak.rows);
+    L.b.resize(Ak.rows), L.x.resize(Ak.rows), L.x_old.resize(Ak.rows);
     all_nonzeros_ += Ak.nonzeros();
     if (Ak.rows <= kCoarsest) break;
     const int na = aggregate(Ak, scale, L.diag, root_diag_, first_, agg_);
@@ -231,7 +235,47 @@ void AmgPreconditioner::updateFine(const MatrixView& A) {
   fine_nonzeros_ = F.A.nonzeros();
 }
 
-// V-cycle on level l for its b, into its x.
+namespace {
+
+// Rows [lo, hi) of thread t of nt (contiguous blocks).
+struct Block {
+  int lo, hi;
+  Block(int rows, int t, int nt)
+      : lo(static_cast<int>(static_cast<long long>(rows) * t / nt)),
+        hi(static_cast<int>(static_cast<long long>(rows) * (t + 1) / nt)) {}
+};
+
+// One Gauss-Seidel sweep over the block's rows on the scaled operator,
+// x_i += (b_i - (A^ x)_i) / a^_ii, forward or backward. Across blocks it is Jacobi: a column
+// of another block reads `x_old`, the iterate before the sweep ("hybrid" Gauss-Seidel, as
+// hypre's default smoother), so that threads never read what another one writes. One block
+// (one thread) is plain Gauss-Seidel, as before.
+template <bool kForward>
+void sweep(const CsrRef& A, const double* s, const double* diag, const double* b, double* x,
+           const double* x_old, Block blk, bool single) {
+  const auto row = [&](int i) {
+    double r = 0;
+    if (single) {
+      for (int q = A.outer[i]; q < A.outer[i + 1]; ++q) r += A.value[q] * x[A.inner[q]];
+    } else {
+      for (int q = A.outer[i]; q < A.outer[i + 1]; ++q) {
+        const int c = A.inner[q];
+        r += A.value[q] * (c >= blk.lo && c < blk.hi ? x[c] : x_old[c]);
+      }
+    }
+    x[i] += (b[i] - scaleOf(s, i) * r) / diag[i];
+  };
+  if (kForward)
+    for (int i = blk.lo; i < blk.hi; ++i) row(i);
+  else
+    for (int i = blk.hi - 1; i >= blk.lo; --i) row(i);
+}
+
+}  // namespace
+
+// V-cycle on level l for its b, into its x. Levels above kParallelThreshold rows run on the
+// threads OpenMP is given: hybrid Gauss-Seidel (above), the restriction summed per thread and
+// then added, the prolongation by rows. Deterministic for a given number of threads.
 void AmgPreconditioner::cycle(std::size_t l) const {
   const Level& L = levels_[l];
   if (l == used_) {
@@ -240,28 +284,50 @@ void AmgPreconditioner::cycle(std::size_t l) const {
   }
   const CsrRef& A = L.A;
   const double* s = L.row_scale;
-  // Gauss-Seidel on the scaled rows: x_i += (b_i - (A^ x)_i) / a^_ii.
-  auto sweep = [&](int i) {
-    double r = 0;
-    for (int q = A.outer[i]; q < A.outer[i + 1]; ++q) r += A.value[q] * L.x[A.inner[q]];
-    L.x[i] += (L.b[i] - scaleOf(s, i) * r) / L.diag[i];
-  };
-  L.x.setZero();
-  for (int i = 0; i < A.rows; ++i) sweep(i);
-  // Restrict the residual: b_c = R (b - A^ x).
   const Level& C = levels_[l + 1];
-  C.b.setZero();
-  for (int i = 0; i < A.rows; ++i) {
-    double r = 0;
-    for (int q = A.outer[i]; q < A.outer[i + 1]; ++q) r += A.value[q] * L.x[A.inner[q]];
-    const double ri = L.b[i] - scaleOf(s, i) * r;
-    for (int q = L.P.outer[i]; q < L.P.outer[i + 1]; ++q) C.b[L.P.inner[q]] += L.P.value[q] * ri;
+  const int threads = A.rows > kParallelThreshold ? omp_get_max_threads() : 1;
+  if (static_cast<int>(part_.size()) < threads) part_.resize(threads);
+  L.x.setZero();
+  L.x_old.setZero(L.x.size());  // the pre-smoother starts from x = 0 in every block
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const Block blk(A.rows, t, nt);
+    const bool single = nt == 1;
+    sweep<true>(A, s, L.diag.data(), L.b.data(), L.x.data(), L.x_old.data(), blk, single);
+#pragma omp barrier
+    // Restrict the residual: b_c = R (b - A^ x), each thread's rows into its own sum.
+    Eigen::VectorXd& bc = single ? C.b : part_[t];
+    bc.setZero(C.b.size());
+    for (int i = blk.lo; i < blk.hi; ++i) {
+      double r = 0;
+      for (int q = A.outer[i]; q < A.outer[i + 1]; ++q) r += A.value[q] * L.x[A.inner[q]];
+      const double ri = L.b[i] - scaleOf(s, i) * r;
+      for (int q = L.P.outer[i]; q < L.P.outer[i + 1]; ++q) bc[L.P.inner[q]] += L.P.value[q] * ri;
+    }
+    if (!single) {
+#pragma omp barrier
+      const Block cb(static_cast<int>(C.b.size()), t, nt);
+      for (int i = cb.lo; i < cb.hi; ++i) {
+        double sum = 0;
+        for (int k = 0; k < nt; ++k) sum += part_[k][i];
+        C.b[i] = sum;
+      }
+    }
   }
   cycle(l + 1);
-  for (int i = 0; i < A.rows; ++i)  // x += P x_c
-    for (int q = L.P.outer[i]; q < L.P.outer[i + 1]; ++q)
-      L.x[i] += L.P.value[q] * C.x[L.P.inner[q]];
-  for (int i = A.rows - 1; i >= 0; --i) sweep(i);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const Block blk(A.rows, t, nt);
+    for (int i = blk.lo; i < blk.hi; ++i) {  // x += P x_c
+      for (int q = L.P.outer[i]; q < L.P.outer[i + 1]; ++q)
+        L.x[i] += L.P.value[q] * C.x[L.P.inner[q]];
+      L.x_old[i] = L.x[i];
+    }
+#pragma omp barrier
+    sweep<false>(A, s, L.diag.data(), L.b.data(), L.x.data(), L.x_old.data(), blk, nt == 1);
+  }
 }
 
 const Eigen::VectorXd& AmgPreconditioner::solve(const Eigen::VectorXd& b) const {
@@ -279,7 +345,9 @@ std::size_t AmgPreconditioner::memoryBytes() const {
   std::size_t bytes = 0;
   for (const Level& L : levels_)
     bytes += L.storage.bytes() + L.P.bytes() + L.diag.capacity() * sizeof(double) +
-             static_cast<std::size_t>(L.b.size() + L.x.size()) * sizeof(double);
+             static_cast<std::size_t>(L.b.size() + L.x.size() + L.x_old.size()) * sizeof(double);
+  for (const Eigen::VectorXd& v : part_)
+    bytes += static_cast<std::size_t>(v.size()) * sizeof(double);
   const auto ints = [](const std::vector<int>& v) { return v.capacity() * sizeof(int); };
   return bytes + R_.bytes() +
          (row_scale_.capacity() + root_diag_.capacity() + acc_.capacity() + acc_c_.capacity()) *

@@ -11,7 +11,9 @@
 //   P          (I - omega A^) P_tent, omega = 4 / (3 rho(A^)), rho by Gershgorin;
 //   coarse     A_c = P^T A^ P, down to kCoarsest unknowns, then a dense LU;
 //   smoother   one forward Gauss-Seidel sweep before the coarse correction, one backward
-//              after (symmetric, so the cycle is a fixed linear operator for BiCGSTAB).
+//              after (symmetric, so the cycle is a fixed linear operator for BiCGSTAB);
+//              with several threads, Gauss-Seidel within each thread's block of rows and
+//              Jacobi across blocks (hybrid, as hypre's default), so the cycle runs on all.
 // The scaling matters: a wall's extrapolation row is ~300 times a fluid row, and without it
 // an aggregate holding both is the wall's equation alone (the cycle diverged on the paper's
 // channel). Incomplete LU (the solver before this) needs iterations that grow with the
@@ -76,12 +78,14 @@ class AmgPreconditioner {
     Csr storage;  // the operator of this level (the finest: the caller's)
     CsrRef A;     // the operator, rows scaled by row_scale (finest) or not
     const double* row_scale = nullptr;
-    std::vector<double> diag;      // of the scaled operator
-    Csr P;                         // prolongation from the next level (P^T restricts)
-    mutable Eigen::VectorXd b, x;  // the cycle's right-hand side and iterate on this level
+    std::vector<double> diag;       // of the scaled operator
+    Csr P;                          // prolongation from the next level (P^T restricts)
+    mutable Eigen::VectorXd b, x;   // the cycle's right-hand side and iterate on this level
+    mutable Eigen::VectorXd x_old;  // the iterate before a sweep (read across thread blocks)
   };
   void cycle(std::size_t l) const;
 
+  mutable std::vector<Eigen::VectorXd> part_;  // per thread: its rows' share of a restriction
   std::vector<Level> levels_;  // fine to coarse; `used_` smoothed levels, then the dense one
   std::size_t used_ = 0;
   std::vector<double> row_scale_;  // 1 / a_ii of the finest level

@@ -206,16 +206,16 @@ def tg_errors(fr):
             "error": l1}
 
 
-def accuracy_ladders(args, work):
+def accuracy_ladders(args, work, ladders=None, schemes=("isph", "isph-ilu", "wcsph")):
     rows = []
-    ladders = {
+    ladders = ladders or {
         "poiseuille": [10, 20, 40] if args.quick else [10, 20, 40, 80],
         "womersley": [10, 20] if args.quick else [10, 20, 40],
         "taylor_green": [25, 50] if args.quick else [25, 50, 100],
     }
     amp = womersley_amplitude()
     for case, ladder in ladders.items():
-        for scheme in ("isph", "isph-ilu", "wcsph"):
+        for scheme in schemes:
             for n in ladder:
                 name = "%s_%s_%d" % (case, scheme, n)
                 if case == "poiseuille":
@@ -609,6 +609,8 @@ def main():
     ap.add_argument("--skip-throughput", action="store_true")
     ap.add_argument("--only-poiseuille-peers", action="store_true",
                     help="run only the Poiseuille peer table (PySPH's own channel)")
+    ap.add_argument("--only-tg-peers", action="store_true",
+                    help="run only the Taylor-Green peer table (our runs at PySPH's sizes)")
     args = ap.parse_args()
     for exe in (args.exe, args.profile_exe):
         if not os.access(exe, os.X_OK):
@@ -623,6 +625,15 @@ def main():
         if not rows:
             sys.exit("PySPH not found: needs Debian's python3-pysph, run with /usr/bin/python3")
         write_poiseuille_peer_table(rows, os.path.join(args.out, "peer_poiseuille.md"))
+        return
+    if args.only_tg_peers:
+        if not pysph_available():
+            sys.exit("PySPH not found: needs Debian's python3-pysph, run with /usr/bin/python3")
+        with tempfile.TemporaryDirectory(prefix="mitralsph_speed_") as work:
+            sizes = [50] if args.quick else [50, 100]
+            ladder = accuracy_ladders(args, work, {"taylor_green": sizes}, ("wcsph", "isph"))
+            table, note = peers(args, work, ladder)
+        write_peer_table(table, note, os.path.join(args.out, "peer_table.md"))
         return
     with tempfile.TemporaryDirectory(prefix="mitralsph_speed_") as work:
         ladder = [] if args.skip_ladders else accuracy_ladders(args, work)

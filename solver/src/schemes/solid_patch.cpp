@@ -5,15 +5,15 @@
 
 namespace mitralsph {
 
-void gatherSolidPatch(const World& w, const std::vector<Real>& G_of_body,
-                      const std::vector<Real>& eps_of_body, SolidPatch& patch) {
-  const ParticleSet& ps = w.ps;
+void gatherSolidPatch(const ParticleSet& ps, const SolidState& solid,
+                      const std::vector<Real>& G_of_body, const std::vector<Real>& eps_of_body,
+                      SolidPatch& patch) {
   patch.global.clear();
   for (Index i = 0; i < ps.n_real; ++i)
     if (ps.kind[i] == Kind::elastic) patch.global.push_back(i);
   const Index n = patch.size();
   patch.m.resize(n), patch.V.resize(n), patch.rho.resize(n), patch.p.resize(n);
-  patch.G.resize(n), patch.eps.resize(n), patch.clamped.resize(n);
+  patch.body.resize(n), patch.G.resize(n), patch.eps.resize(n), patch.clamped.resize(n);
   patch.x.resize(n), patch.v.resize(n), patch.S.resize(n);
   for (Index a = 0; a < n; ++a) {
     const Index i = patch.global[a];
@@ -21,12 +21,13 @@ void gatherSolidPatch(const World& w, const std::vector<Real>& G_of_body,
     patch.rho[a] = ps.rho[i];
     patch.V[a] = ps.m[i] / ps.rho[i];
     patch.p[a] = ps.p[i];
+    patch.body[a] = ps.body[i];
     patch.G[a] = G_of_body[ps.body[i]];
     patch.eps[a] = eps_of_body[ps.body[i]];
-    patch.clamped[a] = w.solid.clamped[i];
+    patch.clamped[a] = solid.clamped[i];
     patch.x[a] = ps.x[i];
-    patch.v[a] = w.solid.v_end[i];
-    patch.S[a] = w.solid.S[i];
+    patch.v[a] = solid.v_end[i];
+    patch.S[a] = solid.S[i];
   }
 }
 
@@ -36,11 +37,12 @@ void buildPatchPairs(Real cut, CellList& cells, SolidPatch& patch) {
   cells.build(patch.x, n, cut);
   patch.offset.assign(n + 1, 0);
   patch.j.clear();
-  // The body of a local particle is its global one; two bodies never share a pair.
+  // Two bodies interact only through the fluid, never through stress: same-body pairs only.
   for (Index a = 0; a < n; ++a) {
     const Vec2 xa = patch.x[a];
     cells.forEachNear(xa, [&](Index b) {
-      if (b != a && (xa - patch.x[b]).squaredNorm() < cut2) patch.j.push_back(b);
+      if (b != a && patch.body[b] == patch.body[a] && (xa - patch.x[b]).squaredNorm() < cut2)
+        patch.j.push_back(b);
     });
     patch.offset[a + 1] = static_cast<Index>(patch.j.size());
   }

@@ -43,7 +43,7 @@ SolidSubstepper::SolidSubstepper(const World& w) : kernel_(CubicSpline(1)) {
 }
 
 const std::vector<Vec2>& SolidSubstepper::elasticAcceleration(World& w) {
-  gatherSolidPatch(w, G_, eps_, patch_);
+  gatherSolidPatch(w.ps, w.solid, G_, eps_, patch_);
   // The artificial viscosity here sees the velocity the fluid saw over the last step (its
   // average over the sub-steps), the sub-steps their own.
   for (Index a = 0; a < patch_.size(); ++a) patch_.v[a] = w.ps.v[patch_.global[a]];
@@ -68,7 +68,7 @@ void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector
   // The pairs are elasticAcceleration's (built at x_n); the state is taken afresh, since a
   // coupling pass restarts the solid from t with the projection's new pressure, and so is the
   // pairs' geometry (a further pass would otherwise start from the last pass's last sub-step).
-  gatherSolidPatch(w, G_, eps_, patch_);
+  gatherSolidPatch(w.ps, w.solid, G_, eps_, patch_);
   SolidPatch& P = patch_;
   const Index n = P.size();
   const Real dts = dt / substeps;

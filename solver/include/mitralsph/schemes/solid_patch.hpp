@@ -16,7 +16,8 @@
 #include "mitralsph/materials/elastic_solid.hpp"
 #include "mitralsph/neighbors/cell_list.hpp"
 #include "mitralsph/operators/solid_operators.hpp"
-#include "mitralsph/sim/world.hpp"
+#include "mitralsph/particles/particle_set.hpp"
+#include "mitralsph/particles/solid_state.hpp"
 
 namespace mitralsph {
 
@@ -24,6 +25,7 @@ struct SolidPatch {
   std::vector<Index> global;  // ParticleSet index of each local particle (ascending)
   // Fixed over a fluid step's sub-steps.
   std::vector<Real> m, V, rho, inv_rho2, p;  // V = m / rho
+  std::vector<int> body;                     // scene body
   std::vector<Real> G, eps;                  // the body's shear modulus and artificial stress
   std::vector<char> clamped;
   // Evolved by the sub-steps.
@@ -40,10 +42,11 @@ struct SolidPatch {
   Index end(Index i) const { return offset[i + 1]; }
 };
 
-// Takes the elastic particles' state from the world: positions, the velocity they ended the
-// last sub-step with (solid.v_end), stress, mass, density and the projection's pressure.
-void gatherSolidPatch(const World& w, const std::vector<Real>& G_of_body,
-                      const std::vector<Real>& eps_of_body, SolidPatch& patch);
+// Takes the elastic particles' state: positions, the velocity they ended the last sub-step
+// with (solid.v_end), stress, mass, density and the projection's pressure.
+void gatherSolidPatch(const ParticleSet& ps, const SolidState& solid,
+                      const std::vector<Real>& G_of_body, const std::vector<Real>& eps_of_body,
+                      SolidPatch& patch);
 
 // Lists the same-body pairs closer than `cut` (a superset of the support: a skin for the
 // sub-steps' motion). Deterministic order: by cell, then index.

@@ -288,7 +288,8 @@ void AmgPreconditioner::cycle(std::size_t l) const {
   const int threads = A.rows > kParallelThreshold ? omp_get_max_threads() : 1;
   if (static_cast<int>(part_.size()) < threads) part_.resize(threads);
   L.x.setZero();
-  L.x_old.setZero(L.x.size());  // the pre-smoother starts from x = 0 in every block
+  // The pre-smoother starts from x = 0 in every block (one thread never reads x_old).
+  if (threads > 1) L.x_old.setZero(L.x.size());
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -323,7 +324,7 @@ void AmgPreconditioner::cycle(std::size_t l) const {
     for (int i = blk.lo; i < blk.hi; ++i) {  // x += P x_c
       for (int q = L.P.outer[i]; q < L.P.outer[i + 1]; ++q)
         L.x[i] += L.P.value[q] * C.x[L.P.inner[q]];
-      L.x_old[i] = L.x[i];
+      if (nt > 1) L.x_old[i] = L.x[i];
     }
 #pragma omp barrier
     sweep<false>(A, s, L.diag.data(), L.b.data(), L.x.data(), L.x_old.data(), blk, nt == 1);

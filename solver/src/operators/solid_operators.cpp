@@ -73,7 +73,7 @@ void computeStressDivergence(const ParticleSet& ps, const NeighborList& nl,
       const Vec2 grad = nl.F[k] * nl.rij[k];
       const Real visc =
           std::min<Real>((ps.v[i] - ps.v[j]).dot(nl.rij[k]), 0) *
-          artificialViscosityCoefficient(as, nl.rij[k].squaredNorm(), ps.rho[i], ps.rho[j]);
+          artificialViscosityCoefficient(as, nl.rij[k].squaredNorm(), ps.rho[i] + ps.rho[j]);
       a += ps.m[j] * (pair * grad + visc * grad);
     }
     accel[i] = a;

@@ -86,7 +86,7 @@ void refreshPatchPairs(const AnyKernel& kernel, const ArtificialStressParams& as
           grad[2 * q] = F * dx;
           grad[2 * q + 1] = F * dy;
           fn[q] = artificialStressWeight(W, as);
-          visc[q] = artificialViscosityCoefficient(as, r2, 0.5 * rho_sum[q], 0.5 * rho_sum[q]);
+          visc[q] = artificialViscosityCoefficient(as, r2, rho_sum[q]);
         }
       },
       kernel);

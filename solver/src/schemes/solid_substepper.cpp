@@ -71,6 +71,8 @@ void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector
   gatherSolidPatch(w.ps, w.solid, G_, eps_, patch_);
   SolidPatch& P = patch_;
   const Index n = P.size();
+  if (P.offset.size() != static_cast<std::size_t>(n) + 1)  // no list for these particles
+    buildPatchPairs(kSkin * 2 * h_s_, cells_, P);
   const Real dts = dt / substeps;
   held_.resize(n);
   for (Index a = 0; a < n; ++a) held_[a] = held[P.global[a]];

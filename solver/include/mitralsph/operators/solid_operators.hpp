@@ -60,11 +60,11 @@ inline Real artificialStressWeight(Real W, const ArtificialStressParams& as) {
 }
 // The artificial viscosity's pair term is -Pi_ab = min(u_ab . r_ab, 0) times this coefficient
 // (u_ab = u_a - u_b, r_ab = x_a - x_b; 0 when alpha = 0): alpha c h / ((r_ab^2 + 0.01 h^2)
-// rho_ab), rho_ab = (rho_a + rho_b) / 2. The pair's stress term gains -Pi_ab I. (No branch on
-// alpha = 0, which gives 0, so that the pair loops vectorise; h > 0.)
-inline Real artificialViscosityCoefficient(const ArtificialStressParams& as, Real r2, Real rho_a,
-                                           Real rho_b) {
-  return as.alpha * as.c * as.h / ((r2 + 0.01 * as.h * as.h) * 0.5 * (rho_a + rho_b));
+// rho_ab), rho_ab = (rho_a + rho_b) / 2, given as rho_a + rho_b. The pair's stress term gains
+// -Pi_ab I. (No branch on alpha = 0, which gives 0, so that the pair loops vectorise; h > 0.)
+inline Real artificialViscosityCoefficient(const ArtificialStressParams& as, Real r2,
+                                           Real rho_sum) {
+  return as.alpha * as.c * as.h / ((r2 + 0.01 * as.h * as.h) * 0.5 * rho_sum);
 }
 
 // Eqs. 3, 4, 16 with artificial stress (Monaghan 2000; Gray et al. 2001):

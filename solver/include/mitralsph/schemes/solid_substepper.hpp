@@ -40,7 +40,9 @@ class SolidSubstepper {
   // Advances the elastic particles over dt in `substeps` equal sub-steps holding
   // `held` (per real particle: the fluid's pressure and viscous accelerations plus the body
   // force). Afterwards ps.v of an elastic particle is its average velocity over dt and
-  // solid.v_end its velocity at the end. Clamped particles keep u = 0.
+  // solid.v_end its velocity at the end. Clamped particles keep u = 0. The pairs are those
+  // elasticAcceleration listed this step (listed afresh if there are none for these
+  // particles).
   void advance(World& w, Real dt, int substeps, const std::vector<Vec2>& held);
 
   // NaN in the solid, or a solid particle faster than the shear wave: the run stops with a

@@ -5,11 +5,12 @@
 // Why not the general operators of solid_operators.hpp over the ParticleSet: a sub-step
 // touches only the leaflet's ~850 particles of 17,000, hundreds of times per fluid step, and
 // there each pair paid a division m_j / rho_j, a same-body test on scattered arrays and the
-// kernel gradient F r_ij formed three times (the solid's operators were 74% of the paper's
-// case in perf). Here the list holds only same-body pairs, the volumes are formed once per
-// fluid step, and grad W, the artificial-stress weight f^n and the artificial viscosity's
-// coefficient once per sub-step (the viscosity then without a division or a branch per pair). The
-// equations are the same ones (the pair terms are shared with solid_operators.hpp).
+// kernel gradient F r_ij formed three times (the solid's operators were 74% of the default
+// scene's first 0.03 s in perf). Here the list holds only same-body pairs, the volumes are
+// formed once per fluid step, and grad W, the artificial-stress weight f^n and the artificial
+// viscosity's coefficient once per sub-step (the viscosity then without a division or a
+// branch per pair). The equations are the same ones (the pair terms are shared with
+// solid_operators.hpp).
 #include <vector>
 
 #include "mitralsph/kernels/kernel.hpp"
@@ -24,9 +25,9 @@ namespace mitralsph {
 struct SolidPatch {
   std::vector<Index> global;  // ParticleSet index of each local particle (ascending)
   // Fixed over a fluid step's sub-steps.
-  std::vector<Real> m, V, rho, inv_rho2, p;  // V = m / rho
-  std::vector<int> body;                     // scene body
-  std::vector<Real> G, eps;                  // the body's shear modulus and artificial stress
+  std::vector<Real> m, V, rho, p;  // V = m / rho
+  std::vector<int> body;           // scene body
+  std::vector<Real> G, eps;        // the body's shear modulus and artificial stress
   std::vector<char> clamped;
   // Evolved by the sub-steps.
   std::vector<Vec2> x, v;

@@ -9,9 +9,11 @@ namespace mitralsph {
 namespace {
 
 // W and F of the pairs [b, e) from their cached r_ij: a flat loop that the compiler vectorises
-// (a sqrt and a division per pair; nested inside the loop over i it stays scalar).
+// (a sqrt and a division per pair; nested inside the loop over i it stays scalar). The divider
+// bounds it, so it is also built for AVX2 (four pairs per instruction instead of two), chosen
+// at run time where the processor has it; without FMA the results are the same bits.
 template <class K>
-void pairValuesOf(const K& kernel, const NeighborList& nl, std::size_t b, std::size_t e,
+__attribute__((target_clones("avx2", "default"))) void pairValuesOf(const K& kernel, const NeighborList& nl, std::size_t b, std::size_t e,
                   Real* W, Real* F) {
   const Real* d = nl.rij.empty() ? nullptr : nl.rij[0].data();  // x, y per pair, interleaved
 #pragma omp simd
@@ -41,15 +43,27 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const Index a = static_cast<Index>(static_cast<long long>(n_query) * t / nt);
     const Index b = static_cast<Index>(static_cast<long long>(n_query) * (t + 1) / nt);
+    // Each candidate is written and the count advanced by the test's outcome, without a
+    // branch: about half the candidates of a row are within the support, at random, and the
+    // branch's mispredictions were a third of the scan's time.
     std::vector<Index>& found = out.found[t];
-    found.clear();
+    std::size_t used = 0;
     for (Index i = a; i < b; ++i) {
-      const Vec2 xi = x[i];
-      const std::size_t before = found.size();
-      cells.forEachNear(xi, [&](Index j) {
-        if (j != i && (xi - x[j]).squaredNorm() < s2) found.push_back(j);
+      const Real xi = x[i].x(), yi = x[i].y();
+      const std::size_t before = used;
+      cells.forEachRowNear(x[i], [&](const Index* idx, Index count) {
+        if (found.size() < used + count) found.resize(2 * (used + count));
+        Index* dst = found.data() + used;
+        std::size_t hits = 0;
+        for (Index k = 0; k < count; ++k) {
+          const Index j = idx[k];
+          const Real dx = xi - x[j].x(), dy = yi - x[j].y();
+          dst[hits] = j;
+          hits += static_cast<std::size_t>((dx * dx + dy * dy < s2) & (j != i));
+        }
+        used += hits;
       });
-      out.offset[i + 1] = static_cast<Index>(found.size() - before);
+      out.offset[i + 1] = static_cast<Index>(used - before);
     }
 #pragma omp barrier
 #pragma omp single

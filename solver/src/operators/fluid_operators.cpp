@@ -5,6 +5,14 @@
 
 namespace mitralsph {
 
+void computeInverseDensity(const ParticleSet& ps, std::vector<Real>& inv_rho) {
+  inv_rho.resize(ps.size());
+  const Real* rho = ps.rho.data();
+  Real* out = inv_rho.data();
+#pragma omp simd
+  for (Index i = 0; i < ps.size(); ++i) out[i] = 1 / rho[i];
+}
+
 void computeDensity(const ParticleSet& ps, const NeighborList& nl, Real W0, Real rho0,
                     std::vector<Real>& rho) {
   rho.resize(ps.size());

@@ -3,9 +3,11 @@
 namespace mitralsph {
 
 void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
-                                 const ShiftingParams& sp, std::vector<Vec2>& dr) {
+                                 const ShiftingParams& sp, const std::vector<Real>& inv_rho,
+                                 std::vector<Vec2>& dr) {
   dr.resize(ps.n_real);
   constexpr Real R = 0.2;
+  const Real inv_W_dx = 1 / sp.W_dx;
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 d = Vec2::Zero();
@@ -17,9 +19,9 @@ void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
         // lattice: an elastic body's finer lattice sits closer than dx by construction, and
         // the term would push the fluid off the body (the leaflet's neighbours rarefied by
         // 10% within 0.04 s).
-        const Real f = ps.kind[j] == Kind::elastic ? 0 : nl.W[k] / sp.W_dx;
+        const Real f = ps.kind[j] == Kind::elastic ? 0 : nl.W[k] * inv_W_dx;
         const Real f2 = f * f;
-        gradC += (ps.m[j] / ps.rho[j] * (1 + R * f2 * f2) * nl.F[k]) * nl.rij[k];
+        gradC += (ps.m[j] * inv_rho[j] * (1 + R * f2 * f2) * nl.F[k]) * nl.rij[k];
       }
       const Real speed = sp.speed > 0 ? sp.speed : ps.v[i].norm();
       d = -(sp.A * sp.h * speed * sp.dt) * gradC;

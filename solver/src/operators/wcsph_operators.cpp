@@ -32,7 +32,8 @@ void extrapolateBoundaryPressure(ParticleSet& ps, const NeighborList& nl, const 
 }
 
 void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
-                       std::vector<Vec2>& acc, std::vector<Real>& drho) {
+                       const std::vector<Real>& inv_rho, std::vector<Vec2>& acc,
+                       std::vector<Real>& drho) {
   acc.resize(ps.n_real);
   drho.resize(ps.n_real);
   const Real visc = 8 * wp.mu, eta2 = wp.eta2, da_min = wp.da_min, dhc = wp.delta_hc0;
@@ -42,6 +43,7 @@ void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const Wcsp
   const Real* rho = ps.rho.data();
   const Real* p = ps.p.data();
   const Real* m = ps.m.data();
+  const Real* irho = inv_rho.data();
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     if (kind[i] != Kind::fluid) {
@@ -58,7 +60,7 @@ void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const Wcsp
       const Index j = nl.j[k];
       const Real F = nl.F[k];
       const Vec2 rij = nl.rij[k];
-      const Real inv_rhoj = 1 / rho[j], rhoj = rho[j], Vj = m[j] * inv_rhoj;
+      const Real inv_rhoj = irho[j], rhoj = rho[j], Vj = m[j] * inv_rhoj;
       Vec2 du, duc;
       if (kind[j] == Kind::wall) {
         const Real da = morrisFluidDistance(x[i], x[j], ps.wall_normal[j], ps.wall_depth[j]);

@@ -109,7 +109,8 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   sh.dt = dt;
   sh.W_dx = std::visit([&](const auto& k) { return k.W(w.disc.dx); }, w.kernel);
   sh.max_shift = 0.2 * std::min(w.disc.dx, w.disc.dy);
-  computeShiftingDisplacement(ps, nl, sh, shift_);
+  computeInverseDensity(ps, inv_rho_);
+  computeShiftingDisplacement(ps, nl, sh, inv_rho_, shift_);
   for (Index i = 0; i < n; ++i) {
     if (ps.kind[i] == Kind::fluid)
       ps.x[i] += 0.5 * dt * (u_xsph_[i] + u_old_[i]) + shift_[i];
@@ -215,7 +216,8 @@ std::size_t IsphScheme::scratchBytes() const {
   return v2(visc_) + v2(u_star_) + v2(u_old_) + v2(dp_) + v2(u_xsph_) + v2(accel_) +
          v2(ustar_base_) + v2(x_start_) + v2(v_end_start_) + v2(dp_solid_) +
          S_start_.capacity() * sizeof(Stress4) + shield_.across.capacity() + v2(shield_.v) +
-         (drho_.capacity() + dirichlet_.capacity()) * sizeof(Real) + pressure_.memoryBytes();
+         (drho_.capacity() + dirichlet_.capacity() + inv_rho_.capacity()) * sizeof(Real) +
+         pressure_.memoryBytes();
 }
 
 }  // namespace mitralsph

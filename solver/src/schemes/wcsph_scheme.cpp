@@ -86,7 +86,8 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
 
   // 1. First force evaluation at (x_n, u_n, rho_n).
   boundaryState(w);
-  computeWcsphRates(ps, w.nl, wp_, acc_, drho_);
+  computeInverseDensity(ps, inv_rho_);
+  computeWcsphRates(ps, w.nl, wp_, inv_rho_, acc_, drho_);
 
   // 2. Predictor to the half step: x_{n+1/2} = x_n + dt/2 u_n (images move with their owners,
   //    whose velocity they carry), u_{n+1/2} = u_n + dt/2 a_n, rho_{n+1/2} = rho_n + dt/2 drho_n.
@@ -105,7 +106,8 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
 
   // 3. Second force evaluation at the half step.
   boundaryState(w);
-  computeWcsphRates(ps, nl, wp_, acc_, drho_);
+  computeInverseDensity(ps, inv_rho_);
+  computeWcsphRates(ps, nl, wp_, inv_rho_, acc_, drho_);
   if (want_forces) {
     const ViscousParams vp{wp_.mu, wp_.eta2, wp_.da_min};
     report.body_forces = fluidForceOnBodies(ps, nl, vp, static_cast<int>(w.scene.bodies.size()));
@@ -132,7 +134,10 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
   // stagnation points of a vortex, where the tensile instability clumps particles, were not
   // shifted at all: the Taylor-Green decay rate came out 48% high at 50^2, 0.06% with this.
   sh.speed = u_ref_;
-  if (sh.A > 0) computeShiftingDisplacement(ps, nl, sh, shift_);
+  if (sh.A > 0) {
+    computeInverseDensity(ps, inv_rho_);
+    computeShiftingDisplacement(ps, nl, sh, inv_rho_, shift_);
+  }
   for (Index i = 0; i < n; ++i) {
     if (!moves(ps.kind[i])) continue;
     ps.x[i] += half * ps.v[i];
@@ -159,7 +164,7 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
 
 std::size_t WcsphScheme::scratchBytes() const {
   return (acc_.capacity() + v_old_.capacity() + shift_.capacity()) * sizeof(Vec2) +
-         (drho_.capacity() + rho_old_.capacity()) * sizeof(Real);
+         (drho_.capacity() + rho_old_.capacity() + inv_rho_.capacity()) * sizeof(Real);
 }
 
 }  // namespace mitralsph

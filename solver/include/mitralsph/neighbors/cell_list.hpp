@@ -13,18 +13,23 @@ class CellList {
   // reach) scan 6.25 reach^2 of area instead of 9: about 40 candidates instead of 57 for the 20
   // neighbours of h = 1.3 dx.
   void build(const std::vector<Vec2>& points, Index n, Real reach, int cells_per_reach = 1);
+  // Calls f(idx, count) for each row of cells around p that covers `reach`: the row's cells
+  // are contiguous in the sorted order, so each row is one run of point indices (a superset).
+  template <class F>
+  void forEachRowNear(const Vec2& p, F&& f) const {
+    const int cx = cellX(p.x()), cy = cellY(p.y());
+    const int x0 = std::max(cx - span_, 0), x1 = std::min(cx + span_, nx_ - 1);
+    for (int y = std::max(cy - span_, 0); y <= std::min(cy + span_, ny_ - 1); ++y) {
+      const Index b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
+      if (e > b) f(sorted_.data() + b, e - b);
+    }
+  }
   // Calls f(j) for every point in the cells around p that cover `reach` (a superset).
   template <class F>
   void forEachNear(const Vec2& p, F&& f) const {
-    const int cx = cellX(p.x()), cy = cellY(p.y());
-    for (int dy = -span_; dy <= span_; ++dy) {
-      const int y = cy + dy;
-      if (y < 0 || y >= ny_) continue;
-      const int x0 = std::max(cx - span_, 0), x1 = std::min(cx + span_, nx_ - 1);
-      if (x0 > x1) continue;
-      const Index b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
-      for (Index k = b; k < e; ++k) f(sorted_[k]);
-    }
+    forEachRowNear(p, [&](const Index* idx, Index count) {
+      for (Index k = 0; k < count; ++k) f(idx[k]);
+    });
   }
   // Row-major cell index of a point, for ordering particles by cell.
   int cellOf(const Vec2& p) const { return cellY(p.y()) * nx_ + cellX(p.x()); }

@@ -16,6 +16,11 @@ struct FluidShield;  // boundaries/leaflet_guard.hpp: fluid pairs that reach thr
 // The operators below take an optional shield: a pair across a thin body sees the body
 // (its velocity, i's own pressure) in place of the fluid particle beyond it.
 
+// 1 / rho_b of every particle, images included: the pair loops multiply by it instead of
+// dividing per pair (a division per particle instead of one per neighbour; the divider was
+// the pair loops' bound).
+void computeInverseDensity(const ParticleSet& ps, std::vector<Real>& inv_rho);
+
 // Summation density rho_a = sum_b m_b W_ab (paper Eq. 9 with F = rho), self included.
 void computeDensity(const ParticleSet& ps, const NeighborList& nl, Real W0, Real rho0,
                     std::vector<Real>& rho);

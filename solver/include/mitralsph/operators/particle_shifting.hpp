@@ -23,6 +23,7 @@ struct ShiftingParams {
 };
 
 void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
-                                 const ShiftingParams& sp, std::vector<Vec2>& dr);
+                                 const ShiftingParams& sp, const std::vector<Real>& inv_rho,
+                                 std::vector<Vec2>& dr);  // inv_rho: computeInverseDensity
 
 }  // namespace mitralsph

@@ -38,7 +38,9 @@ void extrapolateBoundaryPressure(ParticleSet& ps, const NeighborList& nl, const 
 //              renormalised-gradient correction; between fluid-phase particles only).
 // Walls enter continuity with their surface velocity and the viscous term through Morris's
 // extrapolated velocity. Non-fluid particles get zero.
+// inv_rho: computeInverseDensity of the same state (fluid_operators.hpp).
 void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
-                       std::vector<Vec2>& acc, std::vector<Real>& drho);
+                       const std::vector<Real>& inv_rho, std::vector<Vec2>& acc,
+                       std::vector<Real>& drho);
 
 }  // namespace mitralsph

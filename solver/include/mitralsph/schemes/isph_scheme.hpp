@@ -51,7 +51,7 @@ class IsphScheme {
   std::vector<Stress4> S_start_;
   // Per-step scratch, kept to avoid allocation.
   std::vector<Vec2> visc_, u_star_, u_old_, dp_, u_xsph_, accel_, shift_;
-  std::vector<Real> drho_, dirichlet_;
+  std::vector<Real> drho_, dirichlet_, inv_rho_;
   std::vector<char> remove_;
   std::vector<OpenBoundary::Spawn> spawned_;
 };

@@ -38,7 +38,7 @@ class WcsphScheme {
   Real u_ref_;  // the shifting's speed: U_ref, or c0 / 10 where nothing declares a speed
   WcsphParams wp_;
   std::vector<Vec2> acc_, v_old_, shift_;
-  std::vector<Real> drho_, rho_old_;
+  std::vector<Real> drho_, rho_old_, inv_rho_;
   std::vector<char> remove_;
   std::vector<OpenBoundary::Spawn> spawned_;
 };

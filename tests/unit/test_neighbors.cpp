@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <set>
@@ -65,6 +66,9 @@ TEST_P(NeighborSearch, MatchesBruteForce) {
   const auto ref = bruteForce(x, n_query, n_points, support);
 
   ASSERT_EQ(nl.offset.size(), static_cast<std::size_t>(n_query + 1));
+  std::printf("pair values on this processor: %s\n", __builtin_cpu_supports("avx512f") ? "AVX-512"
+                                                     : __builtin_cpu_supports("avx2")  ? "AVX2"
+                                                                                       : "SSE2");
   std::size_t ref_pairs = 0;
   for (const auto& r : ref) ref_pairs += r.size();
   std::printf("%zu pairs for %d query points (%.1f per point)\n", ref_pairs, n_query,
@@ -84,6 +88,12 @@ TEST_P(NeighborSearch, MatchesBruteForce) {
             // The list caches the branch-free pairValues form of W (the same polynomial
             // regrouped: rounding apart, KernelTest.PairValuesAreWAndDWdrOverR).
             EXPECT_NEAR(nl.W[q], k.W(d.norm()), 1e-14 * k.W(0)) << i << "-" << j;
+            // The list's pair loop may run a build for a wider vector unit: every build
+            // gives the scalar expression's bits.
+            Real Ws, Fs;
+            k.pairValues(std::sqrt(d.x() * d.x() + d.y() * d.y()), Ws, Fs);
+            EXPECT_EQ(nl.W[q], Ws) << i << "-" << j;
+            EXPECT_EQ(nl.F[q], Fs) << i << "-" << j;
             if (d.norm() > 0)
               EXPECT_NEAR(nl.F[q], k.dWdr(d.norm()) / d.norm(), 1e-12 * std::abs(nl.F[q]))
                   << i << "-" << j;

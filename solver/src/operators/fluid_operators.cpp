@@ -9,7 +9,7 @@ void computeInverseDensity(const ParticleSet& ps, std::vector<Real>& inv_rho) {
   inv_rho.resize(ps.size());
   const Real* rho = ps.rho.data();
   Real* out = inv_rho.data();
-#pragma omp simd
+#pragma omp parallel for simd schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.size(); ++i) out[i] = 1 / rho[i];
 }
 

@@ -49,9 +49,7 @@ WcsphScheme::WcsphScheme(const World& w) : c0_(wcsphSoundSpeed(w)) {
 }
 
 Real WcsphScheme::acousticTimeStep(const World& w) const {
-  Real u = 0;
-  for (Index i = 0; i < w.ps.n_real; ++i) u = std::max(u, w.ps.v[i].norm());
-  return 0.25 * w.disc.h / (c0_ + u);
+  return 0.25 * w.disc.h / (c0_ + maxParticleSpeed(w.ps));
 }
 
 // Pressure of every particle at the current density: the equation of state for the fluid,
@@ -91,10 +89,15 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
 
   // 2. Predictor to the half step: x_{n+1/2} = x_n + dt/2 u_n (images move with their owners,
   //    whose velocity they carry), u_{n+1/2} = u_n + dt/2 a_n, rho_{n+1/2} = rho_n + dt/2 drho_n.
+  // (The per-particle loops run on the threads too: left serial, the second thread waited
+  // through them, 14% of a two-thread step in libgomp's spin.)
+  const bool parallel = n > kParallelThreshold;
+#pragma omp parallel for schedule(static) if (parallel)
   for (Index i = 0; i < ps.size(); ++i)
     if (moves(ps.kind[i])) ps.x[i] += half * ps.v[i];
   v_old_.assign(ps.v.begin(), ps.v.begin() + n);
   rho_old_.assign(ps.rho.begin(), ps.rho.begin() + n);
+#pragma omp parallel for schedule(static) if (parallel)
   for (Index i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::fluid) continue;
     ps.v[i] += half * acc_[i];
@@ -116,6 +119,7 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
   // 4. Corrector: u_{n+1} = u_n + dt a_{n+1/2}, rho_{n+1} = rho_n + dt drho_{n+1/2},
   //    x_{n+1} = x_{n+1/2} + dt/2 u_{n+1} (= x_n + dt (u_n + u_{n+1}) / 2). Buffers take their
   //    velocity at t + dt and move by the same rule.
+#pragma omp parallel for schedule(static) if (parallel)
   for (Index i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::fluid) continue;
     ps.v[i] = v_old_[i] + dt * acc_[i];
@@ -138,6 +142,7 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
     computeInverseDensity(ps, inv_rho_);
     computeShiftingDisplacement(ps, nl, sh, inv_rho_, shift_);
   }
+#pragma omp parallel for schedule(static) if (parallel)
   for (Index i = 0; i < n; ++i) {
     if (!moves(ps.kind[i])) continue;
     ps.x[i] += half * ps.v[i];

@@ -6,9 +6,18 @@
 
 namespace mitralsph {
 
+Real maxParticleSpeed(const ParticleSet& ps) {
+  // sqrt of the largest |u|^2: the same bits as the largest |u| (sqrt is monotone and
+  // correctly rounded), one sqrt instead of one per particle, in any order on the threads.
+  Real u2 = 0;
+  const Vec2* v = ps.v.data();
+#pragma omp parallel for reduction(max : u2) schedule(static) if (ps.n_real > kParallelThreshold)
+  for (Index i = 0; i < ps.n_real; ++i) u2 = std::max(u2, v[i].squaredNorm());
+  return std::sqrt(u2);
+}
+
 Real speedBound(const World& w) {
-  Real u = 0;
-  for (Index i = 0; i < w.ps.n_real; ++i) u = std::max(u, w.ps.v[i].norm());
+  Real u = maxParticleSpeed(w.ps);
   if (w.scene.fluid) u = std::max(u, w.scene.fluid->initial_velocity.maxSpeed());
   const Domain& d = w.scene.domain;
   for (const Side* s : {&d.left, &d.right, &d.bottom, &d.top}) {

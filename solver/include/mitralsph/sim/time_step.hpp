@@ -16,6 +16,8 @@ struct TimeStepLimits {
 // The largest speed the fluid can reach that we know in advance: inlets at their peak,
 // moving walls, and the particles' current speeds.
 Real speedBound(const World& w);
+// The largest |u| of the real particles (a parallel reduction).
+Real maxParticleSpeed(const ParticleSet& ps);
 TimeStepLimits stableTimeStep(const World& w);
 
 // The step the same limits allow at the reference CFL number 0.2 (the default). The

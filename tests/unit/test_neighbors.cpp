@@ -1,5 +1,6 @@
 // Cell-list neighbour search against brute force on random points, and the cell ordering.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -128,6 +129,38 @@ TEST(NeighborSearch, IsDeterministicAndReusesTheCellList) {
   EXPECT_EQ(a.offset, b.offset);
   EXPECT_EQ(a.j, b.j);
   EXPECT_EQ(a.rij, b.rij);
+}
+
+// Above kParallelThreshold the cell list's counting sort and the list's scan run on the
+// threads: one and two threads give the list of brute force, in the same order, to the bit.
+TEST(NeighborSearch, OneAndTwoThreadsGiveTheSameList) {
+  const int n = 6000;
+  const std::vector<Vec2> x = randomPoints(n, 31);
+  const AnyKernel kernel = CubicSpline(5e-5);
+  const int saved = omp_get_max_threads();
+  NeighborList one, two;
+  CellList cells;
+  omp_set_num_threads(1);
+  buildNeighborList(x, n, n, kernel, cells, one);
+  omp_set_num_threads(2);
+  buildNeighborList(x, n, n, kernel, cells, two);
+  omp_set_num_threads(saved);
+  const auto ref = bruteForce(x, n, n, 1e-4);
+  std::size_t ref_pairs = 0;
+  for (Index i = 0; i < n; ++i) {
+    ref_pairs += ref[i].size();
+    std::set<Index> want, got;
+    for (const Pair& p : ref[i]) want.insert(p.j);
+    for (Index q = two.begin(i); q < two.end(i); ++q) got.insert(two.j[q]);
+    ASSERT_EQ(got, want) << "neighbours of " << i;
+  }
+  std::printf("%zu pairs for %d points on two threads\n", ref_pairs, n);
+  ASSERT_GT(ref_pairs, 10u * n);
+  EXPECT_EQ(one.offset, two.offset);
+  EXPECT_EQ(one.j, two.j);
+  EXPECT_EQ(one.rij, two.rij);
+  EXPECT_EQ(one.W, two.W);
+  EXPECT_EQ(one.F, two.F);
 }
 
 TEST(NeighborSearch, IsolatedAndSinglePoints) {

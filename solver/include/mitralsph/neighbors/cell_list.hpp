@@ -47,6 +47,7 @@ class CellList {
   std::vector<Index> start_;   // nx*ny + 1 offsets into sorted_
   std::vector<Index> sorted_;  // point indices, grouped by cell
   std::vector<int> cell_;      // scratch: cell of each point
+  std::vector<Index> fill_;    // scratch: each thread's count, then next slot, per cell
 };
 
 // Permutation that orders points[0, n) by cell (stable), for memory locality.

@@ -110,6 +110,21 @@ TEST(SolidPatch, OperatorsMatchTheGeneralSolidOperators) {
   patchStressDivergence(patch, pSB, pR, as, pa);
 
   ASSERT_EQ(patch.size(), 128);
+  // The pair loop may run a build for a wider vector unit: every build gives the scalar
+  // expressions' bits.
+  long differ = 0;
+  for (Index a = 0; a < patch.size(); ++a)
+    for (Index q = patch.begin(a); q < patch.end(a); ++q) {
+      const Vec2 d = patch.x[a] - patch.x[patch.j[q]];
+      const Real r2 = d.x() * d.x() + d.y() * d.y();
+      Real W, F;
+      kernel.pairValues(std::sqrt(r2), W, F);
+      const Real rho_sum = patch.rho[a] + patch.rho[patch.j[q]];
+      differ += patch.gradW[q] != Vec2(F * d.x(), F * d.y()) ||
+                patch.fn[q] != artificialStressWeight(W, as) ||
+                patch.visc[q] != artificialViscosityCoefficient(as, r2, rho_sum);
+    }
+  EXPECT_EQ(differ, 0) << "pairs whose cached values are not the scalar expressions' bits";
   long cross_body = 0;
   for (Index a = 0; a < patch.size(); ++a)
     for (Index q = patch.begin(a); q < patch.end(a); ++q)

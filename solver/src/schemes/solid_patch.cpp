@@ -50,6 +50,34 @@ void buildPatchPairs(Real cut, CellList& cells, SolidPatch& patch) {
   patch.rij.resize(np), patch.gradW.resize(np), patch.fn.resize(np), patch.visc.resize(np);
 }
 
+namespace {
+
+// grad W, f^n and the viscosity's coefficient of the pairs [0, np) from their r_ij (x, y
+// interleaved in d) and rho_a + rho_b (in visc, overwritten). One flat loop over the pairs,
+// which the compiler vectorises: a sqrt and two divisions per pair, one at a time, were the
+// divider's throughput and 40% of the sub-steps. (Scalar components, not Eigen's Vec2
+// expressions, which GCC does not vectorise here.) Built for AVX-512, AVX2 and the baseline,
+// chosen at run time, with no contraction into FMA: every build gives the same bits
+// (as the neighbour list's pair values).
+template <class K>
+__attribute__((target_clones("avx512f", "avx2", "default"), optimize("fp-contract=off"))) void
+patchPairValues(const K& k, const ArtificialStressParams& as, std::size_t np, const Real* d,
+                Real* rho_sum, Real* grad, Real* fn, Real* visc) {
+#pragma omp simd
+  for (std::size_t q = 0; q < np; ++q) {
+    const Real dx = d[2 * q], dy = d[2 * q + 1];
+    const Real r2 = dx * dx + dy * dy, r = std::sqrt(r2);
+    Real W, F;
+    k.pairValues(r, W, F);
+    grad[2 * q] = F * dx;
+    grad[2 * q + 1] = F * dy;
+    fn[q] = artificialStressWeight(W, as);
+    visc[q] = artificialViscosityCoefficient(as, r2, rho_sum[q]);
+  }
+}
+
+}  // namespace
+
 void refreshPatchPairs(const AnyKernel& kernel, const ArtificialStressParams& as,
                        SolidPatch& patch) {
   const Index n = patch.size();
@@ -68,26 +96,10 @@ void refreshPatchPairs(const AnyKernel& kernel, const ArtificialStressParams& as
       rij[q] = x[a] - x[nb[q]];
       rho_sum[q] = rho[a] + rho[nb[q]];
     }
-  // One flat loop over the pairs, which the compiler vectorises: a sqrt and two divisions
-  // per pair, one at a time, were the divider's throughput and 40% of the sub-steps.
-  // (Scalar components, not Eigen's Vec2 expressions, which GCC does not vectorise here.)
   std::visit(
       [&](const auto& k) {
-        const Real* d = rij[0].data();  // x, y of each pair, interleaved
-        Real* grad = patch.gradW[0].data();
-        Real* fn = patch.fn.data();
-        Real* visc = patch.visc.data();
-#pragma omp simd
-        for (std::size_t q = 0; q < np; ++q) {
-          const Real dx = d[2 * q], dy = d[2 * q + 1];
-          const Real r2 = dx * dx + dy * dy, r = std::sqrt(r2);
-          Real W, F;
-          k.pairValues(r, W, F);
-          grad[2 * q] = F * dx;
-          grad[2 * q + 1] = F * dy;
-          fn[q] = artificialStressWeight(W, as);
-          visc[q] = artificialViscosityCoefficient(as, r2, rho_sum[q]);
-        }
+        patchPairValues(k, as, np, rij[0].data(), rho_sum, patch.gradW[0].data(), patch.fn.data(),
+                        patch.visc.data());
       },
       kernel);
 }

@@ -67,9 +67,11 @@ TEST_P(NeighborSearch, MatchesBruteForce) {
   const auto ref = bruteForce(x, n_query, n_points, support);
 
   ASSERT_EQ(nl.offset.size(), static_cast<std::size_t>(n_query + 1));
+#if defined(__x86_64__)
   std::printf("pair values on this processor: %s\n", __builtin_cpu_supports("avx512f") ? "AVX-512"
                                                      : __builtin_cpu_supports("avx2")  ? "AVX2"
                                                                                        : "SSE2");
+#endif
   std::size_t ref_pairs = 0;
   for (const auto& r : ref) ref_pairs += r.size();
   std::printf("%zu pairs for %d query points (%.1f per point)\n", ref_pairs, n_query,

@@ -3,20 +3,18 @@
 #include <omp.h>
 
 #include "mitralsph/core/grow.hpp"
+#include "mitralsph/core/pair_loop.hpp"
 
 namespace mitralsph {
 
 namespace {
 
 // W and F of the pairs [b, e) from their cached r_ij: a flat loop that the compiler vectorises
-// (a sqrt and a division per pair; nested inside the loop over i it stays scalar). The divider
-// bounds it, so it is also built for AVX-512 and AVX2 (eight or four pairs per instruction
-// instead of two), chosen at run time by what the processor has; with contraction into FMA off
-// every clone does the same correctly rounded operations, so the results are the same bits.
+// (a sqrt and a division per pair; nested inside the loop over i it stays scalar), built for
+// the widest vector unit the processor has, with the same bits (core/pair_loop.hpp).
 template <class K>
-__attribute__((target_clones("avx512f", "avx2", "default"), optimize("fp-contract=off"))) void
-pairValuesOf(const K& kernel, const NeighborList& nl, std::size_t b, std::size_t e, Real* W,
-             Real* F) {
+MITRALSPH_PAIR_LOOP void pairValuesOf(const K& kernel, const NeighborList& nl, std::size_t b,
+                                      std::size_t e, Real* W, Real* F) {
   const Real* d = nl.rij.empty() ? nullptr : nl.rij[0].data();  // x, y per pair, interleaved
 #pragma omp simd
   for (std::size_t k = b; k < e; ++k) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mitralsph/core/pair_loop.hpp"
+
 namespace mitralsph {
 
 void gatherSolidPatch(const ParticleSet& ps, const SolidState& solid,
@@ -56,13 +58,12 @@ namespace {
 // interleaved in d) and rho_a + rho_b (in visc, overwritten). One flat loop over the pairs,
 // which the compiler vectorises: a sqrt and two divisions per pair, one at a time, were the
 // divider's throughput and 40% of the sub-steps. (Scalar components, not Eigen's Vec2
-// expressions, which GCC does not vectorise here.) Built for AVX-512, AVX2 and the baseline,
-// chosen at run time, with no contraction into FMA: every build gives the same bits
-// (as the neighbour list's pair values).
+// expressions, which GCC does not vectorise here.) Built for the widest vector unit the
+// processor has, with the same bits (core/pair_loop.hpp).
 template <class K>
-__attribute__((target_clones("avx512f", "avx2", "default"), optimize("fp-contract=off"))) void
-patchPairValues(const K& k, const ArtificialStressParams& as, std::size_t np, const Real* d,
-                Real* rho_sum, Real* grad, Real* fn, Real* visc) {
+MITRALSPH_PAIR_LOOP void patchPairValues(const K& k, const ArtificialStressParams& as,
+                                         std::size_t np, const Real* d, Real* rho_sum, Real* grad,
+                                         Real* fn, Real* visc) {
 #pragma omp simd
   for (std::size_t q = 0; q < np; ++q) {
     const Real dx = d[2 * q], dy = d[2 * q + 1];

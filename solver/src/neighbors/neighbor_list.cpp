@@ -52,7 +52,7 @@ void build(const std::vector<Vec2>& x, Index n_query, Index n_points, const K& k
       const Real xi = x[i].x(), yi = x[i].y();
       const std::size_t before = used;
       cells.forEachRowNear(x[i], [&](const Index* idx, Index count) {
-        if (found.size() < used + count) found.resize(2 * (used + count));
+        if (found.size() < used + count) found.resize(used + count);  // grows geometrically
         Index* dst = found.data() + used;
         std::size_t hits = 0;
         for (Index k = 0; k < count; ++k) {

@@ -188,7 +188,8 @@ int run(int argc, char** argv) {
     if (log) recorder = std::make_unique<RecordingObserver>(*log, out, frames);
     RunObserver& obs = recorder ? static_cast<RunObserver&>(*recorder) : console;
     const RunSummary s = sim->run({}, g_stop.get_token(), obs);
-    const long substeps = sim->solidSubsteps(), crossings = sim->leafletCrossings();
+    const long substeps = sim->solidSubsteps(), crossings = sim->leafletCrossings(),
+               put_back = sim->leafletPutBack();
     sim.reset();  // closes the result file before the end is announced
     if (log) {
       nlohmann::json end = {{"event", "end"},
@@ -203,8 +204,10 @@ int run(int argc, char** argv) {
     std::printf("%ld particles, %ld steps, t = %.6g s, %.2f s wall, %.3g particle-steps/s\n",
                 s.particles, s.steps, s.sim_time, s.wall_s, s.particle_steps_per_s);
     if (substeps > 0)
-      std::printf("elastic bodies: %ld solid sub-steps, %ld fluid particles crossed a body\n",
-                  substeps, crossings);
+      std::printf(
+          "elastic bodies: %ld solid sub-steps, %ld fluid particles crossed a body, %ld put "
+          "back out of one\n",
+          substeps, crossings, put_back);
     switch (s.outcome) {
       case RunSummary::Outcome::finished:
         return 0;

@@ -3,7 +3,7 @@
 (fluid 1 mm, leaflet 0.25 mm), run to --end for each leaflet density (a multiple of Table I's
 1056 kg/m^3, the fluid's being 1050) and each CFL number, and a table of how far each got:
 the outcome, the time and fluid step it stopped at with the solver's diagnosis, and the fluid
-particles that crossed the leaflet. A first cut of the stability map (issue 3: "sweep
+particles that crossed the leaflet and those put back out of it (method.no_penetration). A first cut of the stability map (issue 3: "sweep
 rho_s/rho_f to find where a scheme fails"; solver-notes: the added-mass ratio).
 
   /usr/bin/python3 tests/bench/coupling_stability.py [--exe build/solver/mitralsph]
@@ -24,6 +24,7 @@ import time
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 SUMMARY = re.compile(r"(\d+) particles, (\d+) steps, t = ([0-9.eE+-]+) s")
 CROSSED = re.compile(r"(\d+) fluid particles crossed")
+PUT_BACK = re.compile(r"(\d+) put back out of one")
 
 
 def scene(ratio, cfl, end):
@@ -43,12 +44,13 @@ def run(exe, ratio, cfl, end, out):
     p = subprocess.run([exe, "run", path, "-o", path[:-5] + ".h5", "--threads", "1"],
                        capture_output=True, text=True)
     text = p.stdout + p.stderr
-    m, c = SUMMARY.search(text), CROSSED.search(text)
+    m, c, b = SUMMARY.search(text), CROSSED.search(text), PUT_BACK.search(text)
     reason = re.search(r'"message": "([^"]*)"', text)
     return {"density_ratio": ratio, "cfl": cfl, "end": end, "finished": p.returncode == 0,
             "exit_code": p.returncode, "t_reached": float(m.group(3)) if m else None,
             "fluid_steps": int(m.group(2)) if m else None,
             "crossings": int(c.group(1)) if c else None,
+            "put_back": int(b.group(1)) if b else None,
             "diagnosis": reason.group(1) if reason else None, "wall_s": time.time() - t0}
 
 
@@ -66,11 +68,12 @@ def main():
     rows = [run(a.exe, r, c, a.end, a.out) for r in a.ratios for c in a.cfl]
     with open(os.path.join(a.out, "coupling_stability.json"), "w") as f:
         json.dump(rows, f, indent=1)
-    print("| rho_s / Table I | CFL | reached t (s) | fluid steps | crossings | outcome |")
-    print("|---:|---:|---:|---:|---:|---|")
+    print("| rho_s / Table I | CFL | reached t (s) | fluid steps | crossings | put back | outcome |")
+    print("|---:|---:|---:|---:|---:|---:|---|")
     for r in rows:
-        print("| %g | %g | %s | %s | %s | %s |" % (
+        print("| %g | %g | %s | %s | %s | %s | %s |" % (
             r["density_ratio"], r["cfl"], r["t_reached"], r["fluid_steps"], r["crossings"],
+            r["put_back"],
             "finished" if r["finished"] else (r["diagnosis"] or "exit %d" % r["exit_code"])))
     print("results: %s" % os.path.join(a.out, "coupling_stability.json"))
 

@@ -6,7 +6,8 @@
   /usr/bin/python3 tests/bench/paper_case.py --scene api/examples/paper-geometry.json
 
 Period: runs `mitralsph run` on the scene (default api/examples/default.json) to its end time,
-reads the CLI's summary (particles, steps, wall time, solid sub-steps, crossings) and the
+reads the CLI's summary (particles, steps, wall time, solid sub-steps, crossings, fluid
+particles put back out of the leaflet) and the
 result's tip trajectory, writes tests/bench/results/paper_case.json and the paper's figures
 (tests/bench/paper_figures.py) into docs/img/paper_period/.
 
@@ -62,6 +63,9 @@ def run(exe, scene, out, threads):
     m = re.search(r"(\d+) solid sub-steps, (\d+) fluid particles crossed", text)
     if m:
         r["solid_substeps"], r["crossings"] = int(m.group(1)), int(m.group(2))
+    m = re.search(r"(\d+) put back out of one", text)
+    if m:
+        r["put_back"] = int(m.group(1))
     m = re.search(r'"message": "([^"]*)"', text)
     if m:
         r["diagnosis"] = m.group(1)
@@ -80,9 +84,10 @@ def period(a, results):
              tip_max_upstream_mm=1e3 * float(np.min(tr[:, 1] - tr[0, 1])),
              tip=[[float(v) for v in row] for row in tr])
     print("period: %d particles, %d steps, t = %.3f s, %.0f s wall (%d thread%s), "
-          "%s solid sub-steps, %s crossings%s" %
+          "%s solid sub-steps, %s crossings, %s put back%s" %
           (r["particles"], r["steps"], r["t_end"], r["wall_s"], a.threads,
            "" if a.threads == 1 else "s", r.get("solid_substeps"), r.get("crossings"),
+           r.get("put_back"),
            "; stopped: " + r["diagnosis"] if "diagnosis" in r else ""))
     print("tip: %.1f mm downstream at most, %.1f mm upstream at most" %
           (r["tip_max_downstream_mm"], -r["tip_max_upstream_mm"]))

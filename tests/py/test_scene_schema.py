@@ -28,6 +28,7 @@ BAD_SCENES = [
     ("scheme_as_integer", {"method": {"scheme": 4}}, "/method/scheme"),
     ("unknown_kernel", {"method": {"kernel": "gaussian"}}, "/method/kernel"),
     ("xsph_one", {"method": {"xsph_epsilon": 1}}, "/method/xsph_epsilon"),
+    ("no_penetration_as_number", {"method": {"no_penetration": 0}}, "/method/no_penetration"),
     ("body_force_scalar", {"body_force": {"amplitude": 9.81}}, "/body_force/amplitude"),
     ("sine_period_zero", {"domain": {"left": {"velocity": {"period": 0}}}}, "/domain/left/velocity/period"),
     ("side_type_unknown", {"domain": {"top": {"type": "door"}}}, "/domain/top/type"),

@@ -3,6 +3,8 @@
 // support, so fluid on one side has neighbours on the other.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/kernels/kernel.hpp"
 #include "mitralsph/neighbors/neighbor_list.hpp"
@@ -156,6 +158,67 @@ TEST(FluidShield, TheMidSurfaceGoesOnIntoTheWallBelowTheRoot) {
   EXPECT_EQ(rooted[s.right], plain[s.right]);
   EXPECT_EQ(plain[s.left], 1);
   EXPECT_EQ(plain[s.right], -1);
+}
+
+TEST(NoPenetration, PutsTheFluidThatTheStepLeftInsideOrBehindTheBodyBackOnItsFace) {
+  // The leaflet (2 particles of dx/4 across: half thickness dx/4) moves to +x at 0.01 m/s.
+  // After a "step": the left particle went through the mid-surface, the right one sank into
+  // the body's right half moving into it, a third one on the right sank in moving out of it;
+  // a fourth stands clear of the body, and a fifth inside it had no side at the step's start
+  // (beyond a tip, say). The first three go back on their own face with the velocity's normal
+  // component the body's (the tangential kept, and kept entirely if moving away); the others
+  // are left alone. Afterwards no side has flipped.
+  const Vec2 u_s(0.01, 0);
+  Scene s = buildScene(u_s);
+  const Real half = kDx / 4;
+  const std::vector<Real> spacing = {kDx / 4};
+  std::vector<signed char> before;
+  sideOfSurfaces(s.ps, buildMidSurfaces(s.ps, s.solid), 2 * kH, before);
+  std::vector<Index> fluid;
+  for (Index i = 0; i < s.ps.n_real; ++i)
+    if (s.ps.kind[i] == Kind::fluid && std::abs(s.ps.x[i].x()) < kDx) fluid.push_back(i);
+  ASSERT_GE(fluid.size(), 6u);
+  const Index through = s.left, into = s.right, out = fluid[0], clear = fluid[1],
+              sideless = fluid[2];
+  ASSERT_TRUE(out != through && out != into && clear != through && clear != into &&
+              sideless != through && sideless != into);
+  const Real y = s.ps.x[into].y();
+  s.ps.x[through] = Vec2(0.3 * half, y), s.ps.v[through] = Vec2(0.05, 0.02);
+  s.ps.x[into] = Vec2(0.4 * half, y + 0.3 * kDx), s.ps.v[into] = Vec2(-0.02, 0.01);
+  s.ps.x[out] = Vec2(-0.5 * half, s.ps.x[out].y()), s.ps.v[out] = Vec2(-0.03, 0.005);
+  before[out] = 1;  // it started on the left (x < 0), as placed
+  s.ps.x[clear] = Vec2(1.2 * half * (before[clear] > 0 ? -1 : 1), s.ps.x[clear].y());
+  s.ps.v[clear] = Vec2(0.5, 0.5);
+  const Vec2 x_clear = s.ps.x[clear];
+  s.ps.x[sideless] = Vec2(0.1 * half, s.ps.x[sideless].y()), before[sideless] = 0;
+  const Vec2 x_sideless = s.ps.x[sideless];
+
+  const auto after = buildMidSurfaces(s.ps, s.solid, spacing);
+  ASSERT_EQ(after.size(), 1u);
+  for (Real t : after[0].half_thickness) ASSERT_DOUBLE_EQ(t, half);
+  std::vector<signed char> moved;
+  sideOfSurfaces(s.ps, after, 2 * kH, moved);
+  EXPECT_EQ(countCrossings(before, moved), 1);  // the one that went through
+  const long put_back = keepFluidOutOfBodies(s.ps, s.solid, after, before, s.ps.v);
+  EXPECT_EQ(put_back, 3);
+  // The mid-surface is x = 0; the left face x = -half, the right face x = +half.
+  EXPECT_NEAR(s.ps.x[through].x(), -half, 1e-15);
+  EXPECT_NEAR(s.ps.x[through].y(), y, 1e-15);
+  EXPECT_NEAR(s.ps.v[through].x(), 0.01, 1e-15);  // the body's normal speed
+  EXPECT_NEAR(s.ps.v[through].y(), 0.02, 1e-15);  // the tangential one kept
+  EXPECT_NEAR(s.ps.x[into].x(), half, 1e-15);
+  EXPECT_NEAR(s.ps.x[into].y(), y + 0.3 * kDx, 1e-15);
+  EXPECT_NEAR(s.ps.v[into].x(), 0.01, 1e-15);
+  EXPECT_NEAR(s.ps.v[into].y(), 0.01, 1e-15);
+  EXPECT_NEAR(s.ps.x[out].x(), -half, 1e-15);
+  EXPECT_NEAR(s.ps.v[out].x(), -0.03, 1e-15);  // moving away from the body: kept
+  EXPECT_EQ(s.ps.x[clear], x_clear);
+  EXPECT_EQ(s.ps.v[clear], Vec2(0.5, 0.5));
+  EXPECT_EQ(s.ps.x[sideless], x_sideless);
+  std::vector<signed char> now;
+  sideOfSurfaces(s.ps, after, 2 * kH, now);
+  EXPECT_EQ(countCrossings(before, now), 0);
+  EXPECT_EQ(now[through], 1);
 }
 
 }  // namespace

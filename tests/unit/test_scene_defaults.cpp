@@ -289,6 +289,17 @@ TEST(SceneDefaults, BadProbesAreReportedWithTheirPointers) {
                   "/probes/0/at not_allowed"));
   EXPECT_TRUE(has(pointers(R"({"probes": {"name": "s"}})"), "/probes type"));
   EXPECT_TRUE(has(pointers(R"({"method": {"damping": -1}})"), "/method/damping minimum"));
+  EXPECT_TRUE(has(pointers(R"({"method": {"no_penetration": 1}})"), "/method/no_penetration type"));
+  EXPECT_TRUE(
+      has(pointers(R"({"method": {"no_penetration": "off"}})"), "/method/no_penetration type"));
+}
+
+TEST(SceneLoad, TheNoPenetrationGuardIsOnUnlessTheSceneTurnsItOff) {
+  EXPECT_TRUE(loadScene(json::object()).method.no_penetration);
+  EXPECT_FALSE(
+      loadScene(json::parse(R"({"method": {"no_penetration": false}})")).method.no_penetration);
+  EXPECT_TRUE(
+      loadScene(json::parse(R"({"method": {"no_penetration": true}})")).method.no_penetration);
 }
 
 TEST(SceneLoad, PressureSolverIsMultigridUnlessTheSceneAsksForIncompleteLu) {

@@ -15,7 +15,8 @@ Real cross(const Vec2& a, const Vec2& b) {
 
 }  // namespace
 
-std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState& solid) {
+std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState& solid,
+                                         const std::vector<Real>& body_spacing) {
   std::vector<MidSurface> out;
   if (solid.empty()) return out;
   // body -> column -> (sum of positions, count)
@@ -34,6 +35,7 @@ std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState
     for (const auto& [col, c] : columns) {
       s.points.push_back(c.first / c.second);
       s.columns.push_back(col);
+      if (!body_spacing.empty()) s.half_thickness.push_back(0.5 * c.second * body_spacing[body]);
     }
     s.lo = s.hi = s.points.front();
     for (const Vec2& p : s.points) s.lo = s.lo.cwiseMin(p), s.hi = s.hi.cwiseMax(p);
@@ -118,10 +120,12 @@ void shieldAcrossSurfaces(const ParticleSet& ps, const NeighborList& nl,
   }
 }
 
-void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
-                       const std::vector<MidSurface>& surfaces, const std::vector<Vec2>& u,
-                       FluidShield& shield) {
-  // Column means of u, per surface point.
+namespace {
+
+// Column means of a per-particle velocity u, per surface point.
+std::vector<std::vector<Vec2>> columnVelocities(const ParticleSet& ps, const SolidState& solid,
+                                                const std::vector<MidSurface>& surfaces,
+                                                const std::vector<Vec2>& u) {
   std::map<std::pair<int, int>, std::pair<Vec2, int>> acc;
   for (Index i = 0; i < ps.n_real; ++i) {
     if (ps.kind[i] != Kind::elastic || solid.column[i] < 0) continue;
@@ -136,6 +140,15 @@ void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
       const auto& c = acc[{surfaces[si].body, col}];
       pv[si].push_back(c.second > 0 ? Vec2(c.first / c.second) : Vec2(Vec2::Zero()));
     }
+  return pv;
+}
+
+}  // namespace
+
+void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
+                       const std::vector<MidSurface>& surfaces, const std::vector<Vec2>& u,
+                       FluidShield& shield) {
+  const std::vector<std::vector<Vec2>> pv = columnVelocities(ps, solid, surfaces, u);
   shield.v.assign(ps.n_real, Vec2::Zero());
   for (Index i = 0; i < ps.n_real; ++i) {
     if (ps.kind[i] == Kind::elastic) {
@@ -147,6 +160,48 @@ void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
     const Real t = shield.at[i];
     shield.v[i] = (1 - t) * pv[si][k] + t * pv[si][k + 1];
   }
+}
+
+long keepFluidOutOfBodies(ParticleSet& ps, const SolidState& solid,
+                          const std::vector<MidSurface>& surfaces,
+                          const std::vector<signed char>& side_before,
+                          const std::vector<Vec2>& u_body) {
+  const std::vector<std::vector<Vec2>> pv = columnVelocities(ps, solid, surfaces, u_body);
+  long put_back = 0;
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] != Kind::fluid || side_before[i] == 0) continue;
+    const Vec2 x = ps.x[i];
+    // The nearest interior point of any surface (not beyond a root or a tip).
+    Real best = std::numeric_limits<Real>::infinity(), at = 0, offset = 0;
+    int best_s = -1, best_k = -1;
+    for (std::size_t si = 0; si < surfaces.size(); ++si) {
+      const MidSurface& s = surfaces[si];
+      const std::size_t m = s.points.size() - 1;
+      for (std::size_t k = 0; k < m; ++k) {
+        const Vec2 a = s.points[k], d = s.points[k + 1] - a;
+        const Real t = std::clamp((x - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        const Real dist = (x - a - t * d).norm();
+        if (dist >= best) continue;
+        best = dist;
+        const bool end = (k == 0 && t <= 0) || (k + 1 == m && t >= 1);
+        best_s = end ? -1 : static_cast<int>(si);
+        best_k = static_cast<int>(k), at = t, offset = cross(d, x - a) / d.norm();
+      }
+    }
+    if (best_s < 0) continue;
+    const MidSurface& s = surfaces[best_s];
+    const Real half = (1 - at) * s.half_thickness[best_k] + at * s.half_thickness[best_k + 1];
+    const Real side = side_before[i];
+    if (side * offset >= half) continue;  // outside the body on its own side
+    const Vec2 a = s.points[best_k], d = s.points[best_k + 1] - a;
+    const Vec2 n = side * Vec2(-d.y(), d.x()) / d.norm();  // the face's outward normal
+    ps.x[i] = a + at * d + half * n;
+    const Vec2 vb = (1 - at) * pv[best_s][best_k] + at * pv[best_s][best_k + 1];
+    const Real into = (ps.v[i] - vb).dot(n);
+    if (into < 0) ps.v[i] -= into * n;
+    ++put_back;
+  }
+  return put_back;
 }
 
 long countCrossings(const std::vector<signed char>& before, const std::vector<signed char>& after) {

@@ -149,6 +149,18 @@ std::optional<std::string> JsonChecker::string(const json& object, const std::st
   return v->get<std::string>();
 }
 
+std::optional<bool> JsonChecker::boolean(const json& object, const std::string& pointer,
+                                         std::string_view key, Presence presence) {
+  const json* v = member(object, pointer, key, presence);
+  if (!v) return std::nullopt;
+  if (!v->is_boolean()) {
+    report(childPointer(pointer, key), "type",
+           std::string(key) + " must be true or false, got " + typeName(*v) + " " + describe(*v));
+    return std::nullopt;
+  }
+  return v->get<bool>();
+}
+
 std::optional<std::string> JsonChecker::enumeration(const json& object, const std::string& pointer,
                                                     std::string_view key,
                                                     std::initializer_list<std::string_view> values,

@@ -64,6 +64,8 @@ class JsonChecker {
   std::optional<Real> numberValue(const json& v, const std::string& pointer, const Range& range);
   std::optional<std::string> string(const json& object, const std::string& pointer,
                                     std::string_view key, Presence presence);
+  std::optional<bool> boolean(const json& object, const std::string& pointer, std::string_view key,
+                              Presence presence);
   std::optional<std::string> enumeration(const json& object, const std::string& pointer,
                                          std::string_view key,
                                          std::initializer_list<std::string_view> values,

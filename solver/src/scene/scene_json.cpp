@@ -153,6 +153,7 @@ Scene sceneFromJson(const nlohmann::json& filled) {
   scene.method.solid_substeps = m.at("solid_substeps") == "off" ? Method::SolidSubsteps::off
                                                                 : Method::SolidSubsteps::automatic;
   scene.method.damping = m.value("damping", 0.0);
+  scene.method.no_penetration = m.value("no_penetration", true);
   scene.method.coupling_passes = static_cast<int>(m.value("coupling_passes", 2.0));
   scene.method.pressure_solver = m.value("pressure_solver", "multigrid") == "ilu"
                                      ? Method::PressureSolver::ilu

@@ -120,10 +120,11 @@ void checkTime(JsonChecker& check, const json& scene) {
 
 void checkMethod(JsonChecker& check, const json& scene) {
   const json* method = check.member(scene, "", "method", Presence::required);
-  if (!method || !check.object(*method, "/method",
-                               {"scheme", "kernel", "xsph_epsilon", "pressure_gradient", "shifting",
-                                "density_relaxation", "solid_substeps", "coupling_passes",
-                                "sound_speed", "density_diffusion", "damping", "pressure_solver"}))
+  if (!method ||
+      !check.object(*method, "/method",
+                    {"scheme", "kernel", "xsph_epsilon", "pressure_gradient", "shifting",
+                     "density_relaxation", "solid_substeps", "coupling_passes", "sound_speed",
+                     "density_diffusion", "damping", "pressure_solver", "no_penetration"}))
     return;
   check.enumeration(*method, "/method", "scheme", {"isph", "wcsph"}, Presence::required);
   check.number(*method, "/method", "sound_speed", Presence::optional, Range().atLeast(0.0));
@@ -148,6 +149,7 @@ void checkMethod(JsonChecker& check, const json& scene) {
   check.number(*method, "/method", "damping", Presence::optional, Range().atLeast(0.0));
   check.enumeration(*method, "/method", "pressure_solver", {"multigrid", "ilu"},
                     Presence::optional);
+  check.boolean(*method, "/method", "no_penetration", Presence::optional);
 }
 
 // Open boundaries create and remove fluid particles; a scene without fluid cannot have them.

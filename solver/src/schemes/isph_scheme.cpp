@@ -10,6 +10,7 @@
 #include "mitralsph/operators/fluid_operators.hpp"
 #include "mitralsph/operators/particle_shifting.hpp"
 #include "mitralsph/schemes/solid_substepper.hpp"
+#include "mitralsph/sim/particle_builder.hpp"
 #include "mitralsph/sim/time_step.hpp"
 
 namespace mitralsph {
@@ -21,8 +22,10 @@ IsphScheme::IsphScheme(const World& w)
                                   : PressureSolver::Preconditioner::multigrid);
   if (!w.scene.fluid || w.solid.empty()) return;
   solid_ = std::make_unique<SolidSubstepper>(w);
-  for (const Body& b : w.scene.bodies)
+  for (const Body& b : w.scene.bodies) {
     body_density_.push_back(b.material ? b.material->density : rho0_);
+    body_spacing_.push_back(bodySpacing(w.scene, b));
+  }
 }
 
 IsphScheme::~IsphScheme() = default;
@@ -119,7 +122,12 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   }
   ps.dropImages();
   if (solid_) {
-    sideOfSurfaces(ps, buildMidSurfaces(ps, w.solid), 2 * w.disc.h, side_after_);
+    // No fluid particle stays inside a thin body or behind it (leaflet_guard.hpp), then the
+    // count of those that crossed anyway (zero unless the guard missed one).
+    const std::vector<MidSurface> after = buildMidSurfaces(ps, w.solid, body_spacing_);
+    if (w.scene.method.no_penetration)
+      report.put_back = keepFluidOutOfBodies(ps, w.solid, after, shield_.fluid_side, ps.v);
+    sideOfSurfaces(ps, after, 2 * w.disc.h, side_after_);
     report.crossings = countCrossings(shield_.fluid_side, side_after_);
   }
 

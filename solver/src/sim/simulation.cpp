@@ -127,6 +127,9 @@ long Simulation::particleCount() const {
 long Simulation::leafletCrossings() const {
   return state_->world.leaflet_crossings;
 }
+long Simulation::leafletPutBack() const {
+  return state_->world.leaflet_put_back;
+}
 long Simulation::solidSubsteps() const {
   return state_->world.solid_substeps;
 }
@@ -245,6 +248,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
       if (!diag && S.solid) diag = S.solid->checkSolid(w);
       if (!diag && S.scheme.solid()) diag = S.scheme.solid()->check(w);
       w.leaflet_crossings += rep.crossings;
+      w.leaflet_put_back += rep.put_back;
       w.solid_substeps += rep.solid_substeps;
     }
     if (diag) {

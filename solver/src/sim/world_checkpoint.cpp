@@ -33,6 +33,7 @@ CheckpointData snapshotWorld(const World& w) {
   cp.meta["step"] = w.step;
   cp.meta["next_id"] = w.next_id;
   cp.meta["leaflet_crossings"] = w.leaflet_crossings;
+  cp.meta["leaflet_put_back"] = w.leaflet_put_back;
   cp.meta["solid_substeps"] = w.solid_substeps;
   cp.meta["particles"] = n;
   putVec(cp, "x", ps.x, n);
@@ -110,6 +111,7 @@ void restoreWorld(World& w, const CheckpointData& cp) {
   w.step = cp.meta.at("step").get<long>();
   w.next_id = cp.meta.at("next_id").get<ParticleId>();
   w.leaflet_crossings = cp.meta.value("leaflet_crossings", 0L);
+  w.leaflet_put_back = cp.meta.value("leaflet_put_back", 0L);
   w.solid_substeps = cp.meta.value("solid_substeps", 0L);
 }
 

@@ -50,14 +50,17 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   const RunSummary sum = sim.run({}, std::stop_token{}, obs);
   std::printf(
       "[leaflet] %ld steps, %ld solid sub-steps, %ld particles, %.1f s wall, "
-      "%ld crossings\n",
-      sum.steps, sim.solidSubsteps(), sum.particles, sum.wall_s, sim.leafletCrossings());
+      "%ld crossings, %ld fluid particles put back out of the leaflet\n",
+      sum.steps, sim.solidSubsteps(), sum.particles, sum.wall_s, sim.leafletCrossings(),
+      sim.leafletPutBack());
   ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished)
       << (sum.diagnosis ? sum.diagnosis->toJson().dump(2) : std::string("no diagnosis"));
-  // Not yet asserted: the issue asks for zero crossings; at this resolution (2 solid particles
-  // across) the coupling still lets a few fluid particles through (12 in these 0.06 s with the
-  // fluid-solid pairs across the leaflet shielded too; 9-11 before; measured 2026-12-15; the
-  // default scene, 4 across, had 1 in its whole period). Printed above.
+  // No fluid particle ends a step across the leaflet. The projection alone let 12 through in
+  // these 0.06 s at this resolution (2 solid particles across; measured 2026-12-21 with
+  // method.no_penetration false); the contact guard (leaflet_guard.hpp) puts back those the
+  // step left inside the leaflet or behind it, and the count of the side flips after it is
+  // independent of it (sideOfSurfaces on the moved particles).
+  EXPECT_EQ(sim.leafletCrossings(), 0);
   EXPECT_GT(sim.solidSubsteps(), 10 * sum.steps) << "the solid should be sub-stepped";
 
   const double L = scene.domain.length, H = scene.domain.height;

@@ -25,10 +25,15 @@ struct MidSurface {
   std::vector<Vec2> points;                   // ordered along the long axis, root to tip
   std::vector<int> columns;                   // SolidState::column of each point
   Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // bounding box of the points
+  // Half the body's thickness at each point: its column's particles times the body's
+  // spacing, over 2 (empty when buildMidSurfaces was given no spacings).
+  std::vector<Real> half_thickness;
 };
 
-// Mid-surfaces of every elastic body with at least two columns.
-std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState& solid);
+// Mid-surfaces of every elastic body with at least two columns. `body_spacing` (per scene
+// body: its lattice spacing) adds each point's half thickness.
+std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState& solid,
+                                         const std::vector<Real>& body_spacing = {});
 
 // Side of each real fluid particle within `reach` of a mid-surface's interior: +1 or -1 (the
 // sign of the cross product of the surface's direction with the offset), 0 elsewhere.
@@ -80,6 +85,24 @@ void shieldAcrossSurfaces(const ParticleSet& ps, const NeighborList& nl,
 void setShieldVelocity(const ParticleSet& ps, const SolidState& solid,
                        const std::vector<MidSurface>& surfaces, const std::vector<Vec2>& u,
                        FluidShield& shield);
+
+// No penetration (the kinematic condition at the body's surface, applied after the move).
+// The projection keeps the fluid out of a body only as well as the fluid's kernel resolves
+// it, and a leaflet thinner than that support lets the fluid particles next to it fall
+// behind its motion: where it swings downstream it overtakes them, they sink into its
+// volume and at last its mid-surface passes them (measured at the test resolution: every
+// crossing was a downstream particle already within 0.07 mm of the mid-surface of a
+// 0.5 mm leaflet that moved at twice its speed). So each fluid particle that `side_before`
+// (its side at the step's start) places near a surface's interior and that ended the step
+// closer to the surface than its half thickness, or across it, is put back on the body's
+// face on its own side (along the nearest segment's normal), and its velocity's component
+// into the body is replaced by the body's there (an inelastic contact: no rebound, no
+// slip added). Surfaces must carry half_thickness; `u_body` is the per-particle velocity
+// the body's column means are taken from. Returns how many particles were put back.
+long keepFluidOutOfBodies(ParticleSet& ps, const SolidState& solid,
+                          const std::vector<MidSurface>& surfaces,
+                          const std::vector<signed char>& side_before,
+                          const std::vector<Vec2>& u_body);
 
 // Fluid particles whose side flipped between two samples of the same particles.
 long countCrossings(const std::vector<signed char>& before, const std::vector<signed char>& after);

@@ -139,6 +139,10 @@ struct Method {
   // paper's single projection. Default 2 (the paper's case at 0.5 mm ran from 0.0525 s to
   // past 0.06 s before its density drifted; see README).
   int coupling_passes = 2;
+  // Elastic bodies in a fluid: a fluid particle that a step leaves inside a thin body or
+  // behind it is put back on the body's face on its own side (boundaries/leaflet_guard.hpp:
+  // keepFluidOutOfBodies). false: the projection alone keeps the fluid out (the paper).
+  bool no_penetration = true;
   // isph: preconditioner of the pressure equation's BiCGSTAB: smoothed-aggregation multigrid
   // (its iterations stay nearly flat as the particle count grows) or the incomplete LU of
   // the solver before it (kept to measure against).

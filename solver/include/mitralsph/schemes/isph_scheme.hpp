@@ -19,6 +19,7 @@ struct StepReport {
   // body's mid-surface (boundaries/leaflet_guard.hpp).
   int solid_substeps = 0;
   long crossings = 0;
+  long put_back = 0;  // fluid particles put back out of a body (keepFluidOutOfBodies)
 };
 
 class IsphScheme {
@@ -40,7 +41,7 @@ class IsphScheme {
   Real relaxation_dt_ = 0;  // referenceTimeStep at the step's start: the density error's time
   PressureSolver pressure_;
   std::unique_ptr<SolidSubstepper> solid_;
-  std::vector<Real> body_density_, rest_;
+  std::vector<Real> body_density_, body_spacing_, rest_;
   std::vector<signed char> side_after_;
   bool project(World& w, Real dt, const Vec2& g, bool again, StepReport& report);
 

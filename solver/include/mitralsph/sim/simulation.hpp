@@ -95,8 +95,11 @@ class Simulation {
   long step() const;
   long particleCount() const;
   // Elastic bodies in a fluid, since t = 0: fluid particles that crossed a body's mid-surface
-  // (boundaries/leaflet_guard.hpp; zero is the requirement) and solid sub-steps taken.
+  // (boundaries/leaflet_guard.hpp; zero is the requirement), fluid particles the step had
+  // left inside a body or behind it and put back on its face (method.no_penetration) and
+  // solid sub-steps taken.
   long leafletCrossings() const;
+  long leafletPutBack() const;
   long solidSubsteps() const;
 
  private:

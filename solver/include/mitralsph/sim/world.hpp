@@ -36,9 +36,9 @@ struct World {
   ParticleId next_id = 0;
   Real t = 0;
   long step = 0;
-  // Elastic bodies in a fluid: fluid particles that crossed a body's mid-surface, and solid
-  // sub-steps taken, since t = 0.
-  long leaflet_crossings = 0, solid_substeps = 0;
+  // Elastic bodies in a fluid: fluid particles that crossed a body's mid-surface, those put
+  // back out of a body (method.no_penetration), and solid sub-steps taken, since t = 0.
+  long leaflet_crossings = 0, leaflet_put_back = 0, solid_substeps = 0;
 
   // Derived, rebuilt each step.
   CellList cells;

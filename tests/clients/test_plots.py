@@ -89,3 +89,28 @@ def test_plot_study_orders_points_and_refuses_empty(tmp_path):
     assert pts == [(1.0, 3.0), (3.0, 1.0)] and (tmp_path / "s.png").stat().st_size > 1000
     with pytest.raises(ValueError):
         plot_study([{"g": 1.0, "a": None}], "g", "a", tmp_path / "t.png")
+
+
+def test_frames_of_a_leaflet_run_carry_its_crossing_counts(server, plate_result, channel_result,
+                                                          tmp_path):
+    # The default leaflet at the leaflet test's resolution (fluid 1 mm, leaflet 0.25 mm) for
+    # 0.02 s: each frame says how many fluid particles crossed it (none) and how many the
+    # no-penetration guard put back (a count that only grows); runs without an elastic body
+    # in a fluid carry neither.
+    c = mitralsph.Client(f"http://127.0.0.1:{server.port}")
+    bodies = c.defaults()["bodies"]
+    bodies[0]["dx"] = 2.5e-4
+    job = c.submit({"resolution": {"dx": 1e-3}, "bodies": bodies,
+                    "time": {"end": 0.02, "output_interval": 0.01}})
+    assert c.wait(job["id"], timeout=300, progress=False)["status"] == "succeeded"
+    path = c.download(job["id"], tmp_path / "leaflet.h5")
+    with Result(path) as r:
+        frames = [r.frame(k) for k in range(r.frame_count())]
+    assert len(frames) == 3
+    assert [f["leaflet_crossings"] for f in frames] == [0, 0, 0]
+    put_back = [f["leaflet_put_back"] for f in frames]
+    assert put_back[0] == 0 and put_back == sorted(put_back)
+    for other in (plate_result, channel_result):
+        with Result(other) as r:
+            assert "leaflet_crossings" not in r.frame(0)
+            assert "leaflet_put_back" not in r.frame(r.frame_count() - 1)

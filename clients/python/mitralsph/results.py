@@ -36,11 +36,15 @@ class Result:
         return len(self.frame_names())
 
     def frame(self, k):
-        """Frame k as a dict of numpy arrays plus its time and step."""
+        """Frame k as a dict of numpy arrays plus its time and step (and, for elastic bodies
+        in a fluid, leaflet_crossings and leaflet_put_back: counts since t = 0)."""
         g = self.file["snapshots"][self.frame_names()[k]]
         out = {name: g[name][()] for name in g}
         out["time"] = float(g.attrs["time"])
         out["step"] = int(g.attrs["step"])
+        for name in ("leaflet_crossings", "leaflet_put_back"):
+            if name in g.attrs:
+                out[name] = int(g.attrs[name])
         return out
 
     def times(self):

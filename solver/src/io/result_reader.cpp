@@ -171,6 +171,10 @@ std::vector<FrameSummary> listFramesIn(hid_t file, const std::filesystem::path& 
       s.index = index;
       s.time = h5::readScalar<double>(g, "time", path);
       s.step = static_cast<long>(h5::readScalar<std::int64_t>(g, "step", path));
+      for (auto [name, count] : {std::pair{"leaflet_crossings", &s.leaflet_crossings},
+                                 std::pair{"leaflet_put_back", &s.leaflet_put_back}})
+        if (h5::hasAttribute(g, name))
+          *count = static_cast<long>(h5::readScalar<std::int64_t>(g, name, path));
       out.push_back(s);
     } catch (const std::runtime_error&) {
       // A frame whose metadata cannot be read is not listed; reopen() repairs the file.

@@ -153,6 +153,10 @@ struct ResultWriter::Impl {
     h5::writeScalar<std::int64_t>(g.get(), fmt::kGeneration, generation, path);
     h5::writeScalar<double>(g.get(), "time", f.time, path);
     h5::writeScalar<std::int64_t>(g.get(), "step", f.step, path);
+    if (f.has_leaflet_counts) {
+      h5::writeScalar<std::int64_t>(g.get(), "leaflet_crossings", f.leaflet_crossings, path);
+      h5::writeScalar<std::int64_t>(g.get(), "leaflet_put_back", f.leaflet_put_back, path);
+    }
     const hid_t id = g.get();
     h5::writeArray<double>(id, "position", f.position, 2, "m", path);
     h5::writeArray<double>(id, "velocity", f.velocity, 2, "m/s", path);

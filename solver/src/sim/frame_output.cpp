@@ -39,6 +39,9 @@ void writeFrame(ResultWriter& out, const World& w, const std::vector<Vec2>& body
       stress[4 * i + 3] = S.zz;
     }
     f.stress = stress;
+    f.has_leaflet_counts = w.scene.fluid.has_value();
+    f.leaflet_crossings = w.leaflet_crossings;
+    f.leaflet_put_back = w.leaflet_put_back;
   }
   out.writeFrame(f);
   for (std::size_t b = 0; b < w.scene.bodies.size(); ++b) {

@@ -61,6 +61,14 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   // step left inside the leaflet or behind it, and the count of the side flips after it is
   // independent of it (sideOfSurfaces on the moved particles).
   EXPECT_EQ(sim.leafletCrossings(), 0);
+  // The result file keeps both counts with every frame (api/hdf5-layout.md).
+  const std::vector<FrameSummary> listed = listFrames(out);
+  ASSERT_FALSE(listed.empty());
+  EXPECT_EQ(listed.front().leaflet_crossings, 0);
+  EXPECT_EQ(listed.front().leaflet_put_back, 0);
+  EXPECT_EQ(listed.back().leaflet_crossings, sim.leafletCrossings());
+  EXPECT_EQ(listed.back().leaflet_put_back, sim.leafletPutBack());
+  EXPECT_GT(listed.back().leaflet_put_back, 0) << "the guard never acted: is it on?";
   EXPECT_GT(sim.solidSubsteps(), 10 * sum.steps) << "the solid should be sub-stepped";
 
   const double L = scene.domain.length, H = scene.domain.height;

@@ -5,12 +5,11 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mitralsph/core/types.hpp"
 #include "mitralsph/sim/diagnosis.hpp"
@@ -21,13 +20,17 @@ namespace mitralsph {
 struct FrameData {
   Real time = 0;
   long step = 0;
-  std::span<const Real> position;   // N*2, x0 y0 x1 y1 ...
-  std::span<const Real> velocity;   // N*2
-  std::span<const Real> pressure;   // N
-  std::span<const Real> density;    // N
+  std::span<const Real> position;      // N*2, x0 y0 x1 y1 ...
+  std::span<const Real> velocity;      // N*2
+  std::span<const Real> pressure;      // N
+  std::span<const Real> density;       // N
   std::span<const std::int32_t> kind;  // N
   std::span<const std::int64_t> id;    // N
-  std::span<const Real> stress;     // N*4 (Sxx, Sxy, Syy, Szz) or empty
+  std::span<const Real> stress;        // N*4 (Sxx, Sxy, Syy, Szz) or empty
+  // Elastic bodies in a fluid (has_leaflet_counts): since t = 0, fluid particles that crossed
+  // a body's mid-surface and those put back out of a body (sim/world.hpp).
+  bool has_leaflet_counts = false;
+  long leaflet_crossings = 0, leaflet_put_back = 0;
 };
 
 // One sample of a body's time series.
@@ -62,8 +65,8 @@ class ResultWriter {
   // Reopens an existing result file to continue a resumed run: keeps frames with index
   // < next_frame and body samples with time <= last_time, drops anything later, and
   // repairs or rebuilds the file if a crash left it unreadable (keeping what is readable).
-  static std::unique_ptr<ResultWriter> reopen(const std::filesystem::path& path,
-                                              int next_frame, Real last_time);
+  static std::unique_ptr<ResultWriter> reopen(const std::filesystem::path& path, int next_frame,
+                                              Real last_time);
   ~ResultWriter();
   ResultWriter(const ResultWriter&) = delete;
   ResultWriter& operator=(const ResultWriter&) = delete;
@@ -91,6 +94,8 @@ struct FrameSummary {
   int index = 0;
   Real time = 0;
   long step = 0;
+  // Elastic bodies in a fluid: FrameData's counts since t = 0 (-1 where the frame has none).
+  long leaflet_crossings = -1, leaflet_put_back = -1;
 };
 std::vector<FrameSummary> listFrames(const std::filesystem::path& path);
 

@@ -12,15 +12,18 @@ result's tip trajectory, writes tests/bench/results/paper_case.json and the pape
 (tests/bench/paper_figures.py) into docs/img/paper_period/.
 
 Convergence: the same scene to t = T/4 with the leaflet's spacing at 1/2, 1/3 and 1/4 of its
-thickness (2, 3 and 4 particles across) and the fluid's four times that (1, 0.667 and 0.5 mm
-for the paper's 0.5 mm leaflet); prints the tip displacement at T/4 at each and the observed
-order p, the root of (d1 - d2) / (d2 - d3) = (h1^p - h2^p) / (h2^p - h3^p), and writes
-tests/bench/results/paper_convergence.json.
+thickness (2, 3 and 4 particles across; --across) and the fluid's four times that (1, 0.667
+and 0.5 mm for the paper's 0.5 mm leaflet); prints the tip displacement at T/4 at each and the
+observed order p of the finest three, the root of (d1 - d2) / (d2 - d3) = (h1^p - h2^p) /
+(h2^p - h3^p); each coarser run's tip trajectory error against the finest run's (RMS over the
+outputs, of the finest run's largest displacement); runs the coarsest level with the solid not
+sub-cycled and with WCSPH and keeps how they end; writes
+tests/bench/results/paper_convergence.json and the error-against-wall-time chart of the
+paper's case (issue 6), docs/img/paper_error_vs_wall_time.png (--chart).
 Needs Debian's python3-h5py and python3-numpy (and matplotlib for the figures).
 """
 import argparse
 import json
-import math
 import os
 import re
 import subprocess
@@ -119,32 +122,42 @@ def observed_order(h, d):
     return 0.5 * (lo + hi)
 
 
+def quarter_period_scene(base, across, method=None):
+    """The scene to T/4 with `across` solid particles across the leaflet and the fluid's
+    spacing four times the solid's; outputs every T/20."""
+    T = base["domain"]["left"]["velocity"]["period"]
+    shape = base["bodies"][0]["shape"]
+    thickness = min(shape["max"][0] - shape["min"][0], shape["max"][1] - shape["min"][1])
+    dx = 4 * thickness / across
+    s = json.loads(json.dumps(base))
+    s["resolution"]["dx"] = dx
+    s["bodies"][0]["dx"] = dx / 4
+    s["time"]["end"] = T / 4
+    s["time"]["output_interval"] = T / 20
+    s.setdefault("method", {}).update(method or {})
+    return s, dx
+
+
 def convergence(a, results):
     with open(a.scene) as f:
         base = json.load(f)
     T = base["domain"]["left"]["velocity"]["period"]
-    shape = base["bodies"][0]["shape"]
-    thickness = min(shape["max"][0] - shape["min"][0], shape["max"][1] - shape["min"][1])
     rows = []
-    for across in (2, 3, 4):
-        dx = 4 * thickness / across
-        s = json.loads(json.dumps(base))
-        s["resolution"]["dx"] = dx
-        s["bodies"][0]["dx"] = dx / 4
-        s["time"]["end"] = T / 4
-        s["time"]["output_interval"] = T / 20
+    for across in a.across:
+        s, dx = quarter_period_scene(base, across)
         sp = os.path.join(a.work, "conv_%g.json" % dx)
         with open(sp, "w") as f:
             json.dump(s, f)
         h5 = sp[:-5] + ".h5"
         r = run(a.exe, sp, h5, a.threads)
-        r.update(fluid_dx=dx, solid_dx=dx / 4)
+        r.update(across=across, fluid_dx=dx, solid_dx=dx / 4, h5=h5)
         rows.append(r)
         if "diagnosis" in r:
             print("dx %.3f mm: %d particles, stopped at t = %.4f s after %d steps: %s" %
                   (dx * 1e3, r["particles"], r["t_end"], r["steps"], r["diagnosis"]))
             continue
         tr = tip_track(h5)
+        r["tip"] = tr
         k = int(np.argmin(np.abs(tr[:, 0] - T / 4)))
         r.update(t=float(tr[k, 0]), tip_dx_mm=1e3 * float(tr[k, 1] - tr[0, 1]),
                  tip_dy_mm=1e3 * float(tr[k, 2] - tr[0, 2]))
@@ -152,14 +165,108 @@ def convergence(a, results):
               "(%+.3f, %+.3f) mm" % (dx * 1e3, r["particles"], r["steps"], r["wall_s"], r["t"],
                                     r["tip_dx_mm"], r["tip_dy_mm"]))
     order = None
-    if all("tip_dx_mm" in r for r in rows):
-        d = [r["tip_dx_mm"] for r in rows]
-        order = observed_order([r["fluid_dx"] for r in rows], d)
+    if len(rows) >= 3 and all("tip_dx_mm" in r for r in rows[-3:]):
+        d = [r["tip_dx_mm"] for r in rows[-3:]]
+        order = observed_order([r["fluid_dx"] for r in rows[-3:]], d)
         print("observed order of the tip's x displacement at T/4: %s (differences %.3f, %.3f mm)"
               % ("%.2f" % order if order is not None else "undefined", d[0] - d[1], d[1] - d[2]))
     else:
-        print("observed order: not measured (a run stopped before T/4)")
-    results["convergence"] = {"rows": rows, "observed_order": order, "threads": a.threads}
+        print("observed order: not measured (%s)" % ("a run stopped before T/4" if len(rows) >= 3
+                                                     else "needs three levels"))
+    trajectory_errors(rows)
+    others = other_options(a, base)
+    for r in rows:
+        r.pop("h5", None)
+        if "tip" in r:
+            r["tip"] = [[float(v) for v in row] for row in r["tip"]]
+    results["convergence"] = {"rows": rows, "observed_order": order, "threads": a.threads,
+                              "other_options": others}
+    if a.chart:
+        error_chart(rows, others, a.chart)
+
+
+def trajectory_errors(rows):
+    """Each run's tip trajectory over [0, T/4] against the finest run's (the last row): the
+    RMS over the outputs of the tip's distance from the finest run's tip, relative to the
+    finest run's largest displacement (the paper's case has no analytic answer; issue 6)."""
+    ref = rows[-1].get("tip")
+    if ref is None:
+        return
+    scale = float(np.max(np.hypot(ref[:, 1] - ref[0, 1], ref[:, 2] - ref[0, 2])))
+    for r in rows[:-1]:
+        tr = r.get("tip")
+        if tr is None or len(tr) != len(ref):
+            continue
+        d = np.hypot((tr[:, 1] - tr[0, 1]) - (ref[:, 1] - ref[0, 1]),
+                     (tr[:, 2] - tr[0, 2]) - (ref[:, 2] - ref[0, 2]))
+        r["trajectory_error"] = float(np.sqrt(np.mean(d ** 2)) / scale)
+        print("%d across: tip trajectory to T/4 off the %d-across run's by %.2f%% (RMS, of its "
+              "largest displacement %.2f mm), %.0f s wall" %
+              (r["across"], rows[-1]["across"], 100 * r["trajectory_error"], 1e3 * scale,
+               r["wall_s"]))
+
+
+def other_options(a, base):
+    """The chart's other curves at the coarsest level: the solid not sub-cycled
+    (method.solid_substeps "off") and WCSPH. Run, and where they stop or are refused, the
+    solver's own words are kept for the chart."""
+    out = []
+    for name, label, method in (
+            ("off", "ISPH, solid_substeps off", {"solid_substeps": "off"}),
+            ("wcsph", "WCSPH", {"scheme": "wcsph"})):
+        s, dx = quarter_period_scene(base, min(a.across), method)
+        sp = os.path.join(a.work, "other_%s.json" % name)
+        with open(sp, "w") as f:
+            json.dump(s, f)
+        p = subprocess.run([a.exe, "run", sp, "-o", sp[:-5] + ".h5", "--threads",
+                            str(a.threads)], capture_output=True, text=True)
+        text = p.stdout + p.stderr.replace("\r", "\n")
+        m = re.search(r'"message": "([^"]*)"', text)
+        refused = re.search(r"invalid scene:\s*\n\s*(.*)", text)
+        what = (m.group(1) if m else refused.group(1).strip() if refused else
+                "finished" if p.returncode == 0 else "exit %d" % p.returncode)
+        out.append({"option": label, "across": min(a.across), "exit": p.returncode,
+                    "outcome": what})
+        print("%s, %d across: %s" % (label, min(a.across), what))
+    return out
+
+
+def error_chart(rows, others, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    pts = [r for r in rows if "trajectory_error" in r]
+    fig, ax = plt.subplots(figsize=(7, 4.6))
+    if pts:
+        ax.loglog([r["wall_s"] for r in pts], [100 * r["trajectory_error"] for r in pts], "o-",
+                  label="ISPH, solid sub-cycled (default)")
+        for r in pts:
+            ax.annotate("%d across" % r["across"], (r["wall_s"], 100 * r["trajectory_error"]),
+                        fontsize=8, textcoords="offset points", xytext=(4, 4))
+    ax.axvline(rows[-1]["wall_s"], color="k", lw=0.8, ls=":",
+               label="reference: %d across (%.0f s)" % (rows[-1]["across"], rows[-1]["wall_s"]))
+    note = "\n".join("%s, %d across: %s" % (o["option"], o["across"], o["outcome"][:90])
+                      for o in others)
+    ax.text(0.02, 0.02, note, transform=ax.transAxes, fontsize=7, va="bottom")
+    ax.set_xlabel("wall time to T/4, %s (s)" % ("1 thread"))
+    ax.set_ylabel("tip trajectory error to T/4 (% of largest displacement)")
+    ax.set_title("The paper's case (default scene), against the finest run. %s" % machine(),
+                 fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.savefig(path, dpi=110)
+    print("wrote %s" % path)
+
+
+def machine():
+    cpu = "?"
+    for line in open("/proc/cpuinfo"):
+        if line.startswith("model name"):
+            cpu = line.split(":", 1)[1].strip()
+            break
+    return "%s, %d cores" % (cpu, os.cpu_count() or 0)
 
 
 def main():
@@ -168,6 +275,11 @@ def main():
     ap.add_argument("--scene", default=os.path.join(ROOT, "api", "examples", "default.json"))
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--convergence", action="store_true", help="tip at T/4 at three resolutions")
+    ap.add_argument("--across", type=int, nargs="+", default=[2, 3, 4],
+                    help="--convergence: solid particles across the leaflet, coarse to fine")
+    ap.add_argument("--chart", default=os.path.join(ROOT, "docs", "img",
+                                                    "paper_error_vs_wall_time.png"),
+                    help="--convergence: the error-against-wall-time chart ('' for none)")
     ap.add_argument("--figures", default=os.path.join(ROOT, "docs", "img", "paper_period"))
     ap.add_argument("--work", default=tempfile.mkdtemp(prefix="mitralsph_paper_"))
     a = ap.parse_args()

@@ -46,6 +46,33 @@ std::vector<MidSurface> buildMidSurfaces(const ParticleSet& ps, const SolidState
 
 namespace {
 
+// A point of a mid-surface: its segment k, the position t along it (0..1; below 0 beyond the
+// root when the surface goes on through it), the signed offset of x from the segment's line
+// (positive on the +1 side) and whether it lies beyond the root or the tip, where the side
+// is not defined (the fluid flows around the tip).
+struct SurfacePoint {
+  int segment = -1;
+  Real at = 0, offset = 0;
+  bool end = false;
+};
+
+// The point of s nearest x if it is closer than `best` (then lowered to its distance).
+bool nearer(const MidSurface& s, const Vec2& x, bool through_root, Real& best, SurfacePoint& p) {
+  bool found = false;
+  const std::size_t m = s.points.size() - 1;
+  for (std::size_t k = 0; k < m; ++k) {
+    const Vec2 a = s.points[k], d = s.points[k + 1] - a;
+    const Real lo = through_root && k == 0 ? -std::numeric_limits<Real>::infinity() : 0.0;
+    const Real t = std::clamp((x - a).dot(d) / d.squaredNorm(), lo, 1.0);
+    const Real dist = (x - a - t * d).norm();
+    if (dist >= best) continue;
+    best = dist, found = true;
+    p.segment = static_cast<int>(k), p.at = t, p.offset = cross(d, x - a) / d.norm();
+    p.end = (k == 0 && t <= 0 && !through_root) || (k + 1 == m && t >= 1);
+  }
+  return found;
+}
+
 // Side of each real fluid particle (every real particle with `with_root`, the surface then
 // going on beyond its root), and where its nearest surface point is.
 void locate(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real reach,
@@ -62,20 +89,11 @@ void locate(const ParticleSet& ps, const std::vector<MidSurface>& surfaces, Real
       if (x.x() < s.lo.x() - reach || x.x() > s.hi.x() + reach || x.y() < s.lo.y() - reach ||
           x.y() > s.hi.y() + reach)
         continue;
-      const std::size_t m = s.points.size() - 1;
-      for (std::size_t k = 0; k < m; ++k) {
-        const Vec2 a = s.points[k], d = s.points[k + 1] - a;
-        const Real lo = with_root && k == 0 ? -std::numeric_limits<Real>::infinity() : 0.0;
-        const Real t = std::clamp((x - a).dot(d) / d.squaredNorm(), lo, 1.0);
-        const Real dist = (x - a - t * d).norm();
-        if (dist >= best) continue;
-        best = dist;
-        // Beyond the root or the tip the side is not defined: the fluid flows around the tip.
-        const bool end = (k == 0 && t <= 0 && !with_root) || (k + 1 == m && t >= 1);
-        const Real c = cross(d, x - a) / d.norm();
-        side[i] = end || (with_root && std::abs(c) < 1e-3 * reach) ? 0 : (c > 0 ? 1 : -1);
-        if (surf) (*surf)[i] = static_cast<int>(si), (*seg)[i] = static_cast<int>(k), (*at)[i] = t;
-      }
+      SurfacePoint p;
+      if (!nearer(s, x, with_root, best, p)) continue;
+      const Real c = p.offset;
+      side[i] = p.end || (with_root && std::abs(c) < 1e-3 * reach) ? 0 : (c > 0 ? 1 : -1);
+      if (surf) (*surf)[i] = static_cast<int>(si), (*seg)[i] = p.segment, (*at)[i] = p.at;
     }
   }
 }
@@ -170,26 +188,16 @@ long keepFluidOutOfBodies(ParticleSet& ps, const SolidState& solid,
   long put_back = 0;
   for (Index i = 0; i < ps.n_real; ++i) {
     if (ps.kind[i] != Kind::fluid || side_before[i] == 0) continue;
-    const Vec2 x = ps.x[i];
-    // The nearest interior point of any surface (not beyond a root or a tip).
-    Real best = std::numeric_limits<Real>::infinity(), at = 0, offset = 0;
-    int best_s = -1, best_k = -1;
-    for (std::size_t si = 0; si < surfaces.size(); ++si) {
-      const MidSurface& s = surfaces[si];
-      const std::size_t m = s.points.size() - 1;
-      for (std::size_t k = 0; k < m; ++k) {
-        const Vec2 a = s.points[k], d = s.points[k + 1] - a;
-        const Real t = std::clamp((x - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-        const Real dist = (x - a - t * d).norm();
-        if (dist >= best) continue;
-        best = dist;
-        const bool end = (k == 0 && t <= 0) || (k + 1 == m && t >= 1);
-        best_s = end ? -1 : static_cast<int>(si);
-        best_k = static_cast<int>(k), at = t, offset = cross(d, x - a) / d.norm();
-      }
-    }
-    if (best_s < 0) continue;
+    // The nearest point of any surface, if it lies in a surface's interior.
+    Real best = std::numeric_limits<Real>::infinity();
+    int best_s = -1;
+    SurfacePoint p;
+    for (std::size_t si = 0; si < surfaces.size(); ++si)
+      if (nearer(surfaces[si], ps.x[i], false, best, p)) best_s = static_cast<int>(si);
+    if (best_s < 0 || p.end) continue;
     const MidSurface& s = surfaces[best_s];
+    const int best_k = p.segment;
+    const Real at = p.at, offset = p.offset;
     const Real half = (1 - at) * s.half_thickness[best_k] + at * s.half_thickness[best_k + 1];
     const Real side = side_before[i];
     if (side * offset >= half) continue;  // outside the body on its own side

@@ -135,6 +135,11 @@ def quarter_period_scene(base, across, method=None):
     s["time"]["end"] = T / 4
     s["time"]["output_interval"] = T / 20
     s.setdefault("method", {}).update(method or {})
+    # A clamp may reach at most 4 dx into the wall below; the default one reaches 2 mm, which
+    # holds no leaflet particle (the leaflet starts at y = 0): finer levels keep 4 dx of it.
+    clamp = s["bodies"][0].get("clamp")
+    if clamp and clamp.get("type") == "rectangle" and shape["min"][1] >= 0:
+        clamp["min"][1] = max(clamp["min"][1], -3.99 * dx)
     return s, dx
 
 
@@ -248,7 +253,8 @@ def error_chart(rows, others, path):
     note = "\n".join("%s, %d across: %s" % (o["option"], o["across"], o["outcome"][:90])
                       for o in others)
     ax.text(0.02, 0.02, note, transform=ax.transAxes, fontsize=7, va="bottom")
-    ax.set_xlabel("wall time to T/4, %s (s)" % ("1 thread"))
+    ax.set_ylim(1, 100)
+    ax.set_xlabel("wall time to T/4, 1 thread (s)")
     ax.set_ylabel("tip trajectory error to T/4 (% of largest displacement)")
     ax.set_title("The paper's case (default scene), against the finest run. %s" % machine(),
                  fontsize=8)

@@ -33,6 +33,8 @@ import tempfile
 import h5py
 import numpy as np
 
+from speed_accuracy import machine_line  # the same machine line as the other charts
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 
@@ -256,7 +258,7 @@ def error_chart(rows, others, path):
     ax.set_ylim(1, 100)
     ax.set_xlabel("wall time to T/4, 1 thread (s)")
     ax.set_ylabel("tip trajectory error to T/4 (% of largest displacement)")
-    ax.set_title("The paper's case (default scene), against the finest run. %s" % machine(),
+    ax.set_title("The paper's case (default scene), against the finest run. %s" % machine_line(),
                  fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
@@ -265,14 +267,6 @@ def error_chart(rows, others, path):
     fig.savefig(path, dpi=110)
     print("wrote %s" % path)
 
-
-def machine():
-    cpu = "?"
-    for line in open("/proc/cpuinfo"):
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
-    return "%s, %d cores" % (cpu, os.cpu_count() or 0)
 
 
 def main():

@@ -6,12 +6,13 @@
 // columns across the long axis (SolidState::column), rebuilt every step from the moving
 // particles. A crossing is a fluid particle whose side of the mid-surface flips during a step
 // while it is within the kernel's reach of the surface's interior (not around the tip); the
-// scheme counts them, and the tests require zero. What keeps the fluid out is the projection:
-// the solid's particles are unknowns of the same pressure equation, so the fluid cannot
-// compress into them. (Blocking the fluid pairs whose segment crosses the mid-surface, F = 0
-// with W kept, was tried and made it worse: the density next to the paper's leaflet drifted
-// by 10% within 0.04 s instead of staying stable to 0.12 s, because the projection no longer
-// sees the mass across that the summation density counts.)
+// scheme counts them, and the tests require zero. What keeps the fluid out is first the
+// projection (the solid's particles are unknowns of the same pressure equation, so the fluid
+// cannot compress into them), then, for what the projection does not resolve at the kernel's
+// width, the no-penetration guard after the move (keepFluidOutOfBodies). (Blocking the fluid pairs
+// whose segment crosses the mid-surface, F = 0 with W kept, was tried and made it worse: the
+// density next to the paper's leaflet drifted by 10% within 0.04 s instead of staying stable to
+// 0.12 s, because the projection no longer sees the mass across that the summation density counts.)
 #include <vector>
 
 #include "mitralsph/neighbors/neighbor_list.hpp"

@@ -34,6 +34,14 @@ def frame(client, job_id, index, fields="position,velocity,pressure,id"):
     return r.json()
 
 
+def running_at_once(client, ids):
+    """How many of `ids` the API shows running, from one list request: one read of the store.
+    One GET per job reads it once per job, and sees both a job that ended between two reads and
+    the job that took its slot running."""
+    page = client.get("/v1/jobs?status=running&page_size=100").json()["jobs"]
+    return sum(j["id"] in ids for j in page)
+
+
 def run_log(server, job_id):
     path = server.data_dir / "jobs" / job_id / "events.ndjson"
     if not path.exists():
@@ -139,8 +147,8 @@ def test_four_jobs_with_at_most_two_running(cluster, server, client):
     while time.monotonic() < deadline:
         states = [s for i in ids for _, s in slurm_jobs(cluster, i, all_states=False)]
         most_slurm = max(most_slurm, sum(s in ("RUNNING", "PENDING") for s in states))
+        most_api = max(most_api, running_at_once(client, ids))
         api = [client.get(f"/v1/jobs/{i}").json()["status"] for i in ids]
-        most_api = max(most_api, api.count("running"))
         if all(s in FINAL for s in api):
             break
         time.sleep(0.2)
@@ -281,8 +289,8 @@ def test_a_study_of_four_jobs_is_one_array_with_at_most_two_running(cluster, ser
         tokens |= set(arrays)
         running = [t for tasks in arrays.values() for t in tasks if t[2] == "RUNNING"]
         most_slurm = max(most_slurm, len(running))
+        most_api = max(most_api, running_at_once(client, ids))
         api = [client.get(f"/v1/jobs/{i}").json()["status"] for i in ids]
-        most_api = max(most_api, api.count("running"))
         samples += 1
         if all(s in FINAL for s in api):
             break

@@ -442,22 +442,28 @@ void SlurmExecutor::pollOnce() {
       }
     }
     Tracked& t = it->second;
+    if (st && job.status == JobStatus::queued && st->phase == SlurmPhase::running) {
+      lifecycle_->reportStarted(id);
+      job.status = JobStatus::running;
+    }
+    readLog(job, t);
+    // A run that wrote its normal end record has ended (it closed its result first), whatever
+    // squeue shows meanwhile: missing, or still RUNNING / COMPLETING while Slurm reaps it. It
+    // finishes now rather than at Slurm's pace, or the API shows it running beside the task
+    // that took its slot (3 running in a study capped at 2: twice in CI, squeue lagging once
+    // and listing the ended task COMPLETING once).
+    if ((!st || st->phase == SlurmPhase::running) && t.run_end &&
+        t.run_end->value("outcome", "") == "finished" && !job.cancel_requested && !t.cancel_sent) {
+      SlurmJobState s;
+      s.slurm_id = t.slurm_id;
+      s.job_id = id;
+      s.state = "COMPLETED";
+      s.phase = phaseOf(s.state);
+      finish(job, t, s);
+      tracked_.erase(id);
+      continue;
+    }
     if (!st) {
-      // A run that wrote its normal end record has ended, whatever squeue lags: it finishes
-      // now rather than after the settle time, or the API shows it running beside the task
-      // that took its slot (3 running in a study capped at 2, once in six CI runs).
-      readLog(job, t);
-      if (t.run_end && t.run_end->value("outcome", "") == "finished" && !job.cancel_requested &&
-          !t.cancel_sent) {
-        SlurmJobState s;
-        s.slurm_id = t.slurm_id;
-        s.job_id = id;
-        s.state = "COMPLETED";
-        s.phase = phaseOf(s.state);
-        finish(job, t, s);
-        tracked_.erase(id);
-        continue;
-      }
       // squeue lists a job until a while after its end; one missing at once is a glitch.
       if (!t.missing_since) t.missing_since = now;
       if (now - *t.missing_since < kSettle) continue;
@@ -488,7 +494,6 @@ void SlurmExecutor::pollOnce() {
       lifecycle_->reportStarted(id);
       job.status = JobStatus::running;
     }
-    readLog(job, t);
     if (st->phase == SlurmPhase::pending) {
       t.ended_since.reset();
       if (job.status == JobStatus::running) {

@@ -88,9 +88,10 @@ TEST(SolidPatch, OperatorsMatchTheGeneralSolidOperators) {
   computeSolidVelocityGradient(ps, nl, ps.v, B, L);
   for (Index i = 0; i < n; ++i) {
     sigma[i] = b.solid.S[i].inPlane();
-    R[i] = ps.kind[i] == Kind::elastic
-               ? artificialStress(sigma[i] - ps.p[i] * Mat2::Identity(), ps.rho[i], eps[ps.body[i]])
-               : Mat2(Mat2::Zero());
+    // (from the deviatoric stress alone: the pressure reaches the solid through the fluid's
+    // difference-form gradient, not the symmetric form that is prone to tensile instability)
+    R[i] = ps.kind[i] == Kind::elastic ? artificialStress(sigma[i], ps.rho[i], eps[ps.body[i]])
+                                       : Mat2(Mat2::Zero());
   }
   computeCorrectedStress(ps, sigma, B, sigma_B);
   computeStressDivergence(ps, nl, sigma_B, R, as, accel);
@@ -150,6 +151,26 @@ TEST(SolidPatch, OperatorsMatchTheGeneralSolidOperators) {
   EXPECT_LT(dB, 1e-12 * B_scale);
   EXPECT_LT(dL, 1e-12 * L_scale);
   EXPECT_LT(da, 1e-12 * a_scale);
+
+  // The pressure's gauge does not reach the solid's own forces: a uniform 1 bar more on every
+  // particle leaves the patch's acceleration bit for bit.
+  Bodies shifted = buildBodies();
+  for (Real& p : shifted.ps.p) p += 1e5;
+  SolidPatch patch2;
+  CellList cells2;
+  gatherSolidPatch(shifted.ps, shifted.solid, G, eps, patch2);
+  buildPatchPairs(1.2 * kernel.support(), cells2, patch2);
+  refreshPatchPairs(AnyKernel(kernel), as, patch2);
+  std::vector<Mat2> qB, qSB, qR;
+  std::vector<Vec2> qa;
+  patchKernelCorrection(patch2, qB);
+  patchCorrectedStress(patch2, qB, qSB);
+  patchArtificialStress(patch2, qR);
+  patchStressDivergence(patch2, qSB, qR, as, qa);
+  ASSERT_EQ(qa.size(), pa.size());
+  long moved = 0;
+  for (std::size_t a = 0; a < qa.size(); ++a) moved += qa[a] != pa[a];
+  EXPECT_EQ(moved, 0) << "solid particles whose acceleration changed with the pressure's gauge";
 }
 
 }  // namespace

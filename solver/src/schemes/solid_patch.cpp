@@ -14,7 +14,7 @@ void gatherSolidPatch(const ParticleSet& ps, const SolidState& solid,
   for (Index i = 0; i < ps.n_real; ++i)
     if (ps.kind[i] == Kind::elastic) patch.global.push_back(i);
   const Index n = patch.size();
-  patch.m.resize(n), patch.V.resize(n), patch.rho.resize(n), patch.p.resize(n);
+  patch.m.resize(n), patch.V.resize(n), patch.rho.resize(n);
   patch.body.resize(n), patch.G.resize(n), patch.eps.resize(n), patch.clamped.resize(n);
   patch.x.resize(n), patch.v.resize(n), patch.S.resize(n);
   for (Index a = 0; a < n; ++a) {
@@ -22,7 +22,6 @@ void gatherSolidPatch(const ParticleSet& ps, const SolidState& solid,
     patch.m[a] = ps.m[i];
     patch.rho[a] = ps.rho[i];
     patch.V[a] = ps.m[i] / ps.rho[i];
-    patch.p[a] = ps.p[i];
     patch.body[a] = ps.body[i];
     patch.G[a] = G_of_body[ps.body[i]];
     patch.eps[a] = eps_of_body[ps.body[i]];
@@ -141,10 +140,15 @@ void patchCorrectedStress(const SolidPatch& patch, const std::vector<Mat2>& B,
 void patchArtificialStress(const SolidPatch& patch, std::vector<Mat2>& R) {
   const Index n = patch.size();
   R.resize(n);
-  // Tensile instability depends on the total stress, the projection's pressure included.
+  // Tensile instability comes from the symmetric form sum_b m_b (s_a/rho_a^2 + s_b/rho_b^2)
+  // grad W under tension, and here only the deviatoric stress enters that form: the
+  // projection's pressure acts on the solid through the fluid's pressure gradient (the
+  // difference form, blind to a uniform level). So the artificial stress is the deviatoric
+  // stress's alone. Built from the total stress it depended on the pressure's gauge (the tip
+  // moved 0.6 um in 0.06 s with the outlet at +1 bar) and fed the projection's pressure noise
+  // back into the solid: with solid_substeps off the run stopped after 128 steps, 262 now.
   for (Index a = 0; a < n; ++a)
-    R[a] = artificialStress(patch.S[a].inPlane() - patch.p[a] * Mat2::Identity(), patch.rho[a],
-                            patch.eps[a]);
+    R[a] = artificialStress(patch.S[a].inPlane(), patch.rho[a], patch.eps[a]);
 }
 
 void patchStressDivergence(const SolidPatch& patch, const std::vector<Mat2>& sigma_B,

@@ -25,9 +25,9 @@ namespace mitralsph {
 struct SolidPatch {
   std::vector<Index> global;  // ParticleSet index of each local particle (ascending)
   // Fixed over a fluid step's sub-steps.
-  std::vector<Real> m, V, rho, p;  // V = m / rho
-  std::vector<int> body;           // scene body
-  std::vector<Real> G, eps;        // the body's shear modulus and artificial stress
+  std::vector<Real> m, V, rho;  // V = m / rho
+  std::vector<int> body;        // scene body
+  std::vector<Real> G, eps;     // the body's shear modulus and artificial stress
   std::vector<char> clamped;
   // Evolved by the sub-steps.
   std::vector<Vec2> x, v;

@@ -38,10 +38,15 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   // squeezes the whole column against a rigid inlet, which then rings (the channel's
   // mid-section velocity swung by 5-10% around the inflow). The fluid's volume is set by the
   // particles the boundaries let in and out; the projection keeps only the local errors.
+  // The density error of particle i: its reference (rest density plus the discretisation's
+  // error at t = 0, PressureInput::density_offset) less its summation density.
+  const auto error = [&](Index i, Real rest) {
+    return rest + (in.density_offset ? (*in.density_offset)[i] : 0) - ps.rho[i];
+  };
   double bias = 0;
   long n_fluid = 0;
   for (Index i = 0; i < n; ++i)
-    if (ps.kind[i] == Kind::fluid) bias += in.rho0 - ps.rho[i], ++n_fluid;
+    if (ps.kind[i] == Kind::fluid) bias += error(i, in.rho0), ++n_fluid;
   bias = n_fluid > 0 && in.remove_density_bias ? bias / n_fluid : 0;
 
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
@@ -57,8 +62,7 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
       // The pinned row's own equation is dropped; its source still counts for consistency.
       val[0] = 1;
       rhs = 0;
-      pin_source_ =
-          -(in.relaxation * (in.rho0 - ps.rho[i] - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
+      pin_source_ = -(in.relaxation * (error(i, in.rho0) - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
     } else if (!std::isnan(fixed)) {
       val[0] = 1;
       rhs = fixed;
@@ -77,10 +81,10 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
       // (rho0 - rho*) / (rho0 dt^2) with rho* = rho + dt Drho*/Dt (Eq. 19), the density
       // error's share weighted by the relaxation (1: the paper's density-invariant source).
       if (ps.kind[i] == Kind::fluid || !in.rest_density) {
-        rhs = -(in.relaxation * (in.rho0 - ps.rho[i] - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
-      } else {  // an elastic particle: its own rest density, a regular lattice without bias
+        rhs = -(in.relaxation * (error(i, in.rho0) - bias) - in.dt * (*in.drho)[i]) * inv_dt2;
+      } else {  // an elastic particle: its own rest density (and offset), no bias
         const Real r0 = (*in.rest_density)[i];
-        rhs = -(in.relaxation * (r0 - ps.rho[i]) - in.dt * (*in.drho)[i]) / (r0 * in.dt * in.dt);
+        rhs = -(in.relaxation * error(i, r0) - in.dt * (*in.drho)[i]) / (r0 * in.dt * in.dt);
       }
     } else {
       // Extrapolation row (walls, inlet buffer, and a body's clamped particles: they never
@@ -136,14 +140,28 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   // removed as the density error's mean is. On the paper's channel without the leaflet, this,
   // the wall-image continuity (computeDensityRate) and the outlet balance together took the
   // mid-channel flow-rate error from 2.2% to 0.7% of the peak inflow (issue 2).
+  // The mean is the source's integral over the continuum, the moving solid's rows included,
+  // each row weighted by its particle's volume m / rho: a row stands for its particle's
+  // volume, and a body's finer lattice puts 16 rows where the fluid has one. Taken over the
+  // fluid rows alone, by count, it left the solid's share of the divergence out and spread
+  // a uniform divergence over the channel instead: with the leaflet at the test resolution
+  // the mid-channel flow rate ran 16% above the inflow at t = 0.12 s (63% at CFL 0.02),
+  // where now it matches it to 0.3%.
   if (!pinned_ && in.remove_source_mean) {
-    double mean = 0;
-    long cnt = 0;
+    const auto in_mean = [&](Index i) {
+      return ps.kind[i] == Kind::fluid ||
+             (ps.kind[i] == Kind::elastic && !(in.clamped && (*in.clamped)[i]) &&
+              std::isnan((*in.dirichlet)[i]));
+    };
+    double mean = 0, volume = 0;
     for (Index i = 0; i < n; ++i)
-      if (ps.kind[i] == Kind::fluid) mean += b_[i], ++cnt;
-    if (cnt > 0) mean /= cnt;
+      if (in_mean(i)) {
+        const double V = ps.m[i] / ps.rho[i];
+        mean += V * b_[i], volume += V;
+      }
+    if (volume > 0) mean /= volume;
     for (Index i = 0; i < n; ++i)
-      if (ps.kind[i] == Kind::fluid) b_[i] -= mean;
+      if (in_mean(i)) b_[i] -= mean;
   }
   if (pinned_) {
     double mean = pin_source_;

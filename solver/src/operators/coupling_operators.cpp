@@ -28,4 +28,18 @@ void computeContinuumDensity(const ParticleSet& ps, const NeighborList& nl, Real
   ps.syncImages(rho);
 }
 
+void initialDensityOffsets(const ParticleSet& ps, const std::vector<Real>& rest,
+                           std::vector<Real>& offset) {
+  offset.assign(ps.n_real, 0);
+  double fluid_mean = 0;
+  long n_fluid = 0;
+  for (Index i = 0; i < ps.n_real; ++i)
+    if (ps.kind[i] == Kind::fluid) fluid_mean += ps.rho[i] - rest[i], ++n_fluid;
+  if (n_fluid > 0) fluid_mean /= n_fluid;
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] == Kind::elastic) offset[i] = ps.rho[i] - rest[i];
+    if (ps.kind[i] == Kind::fluid) offset[i] = ps.rho[i] - rest[i] - fluid_mean;
+  }
+}
+
 }  // namespace mitralsph

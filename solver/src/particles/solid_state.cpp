@@ -24,19 +24,19 @@ void compact(V& vec, const std::vector<char>& remove) {
 void SolidState::permute(const std::vector<Index>& order) {
   if (empty()) return;
   applyOrder(S, order), applyOrder(x0, order), applyOrder(clamped, order);
-  applyOrder(column, order), applyOrder(v_end, order);
+  applyOrder(column, order), applyOrder(v_end, order), applyOrder(density_offset, order);
 }
 
 void SolidState::removeReal(const std::vector<char>& remove) {
   if (empty()) return;
   compact(S, remove), compact(x0, remove), compact(clamped, remove);
-  compact(column, remove), compact(v_end, remove);
+  compact(column, remove), compact(v_end, remove), compact(density_offset, remove);
 }
 
 void SolidState::resize(Index n) {
   if (empty()) return;
   S.resize(n), x0.resize(n, Vec2::Zero()), clamped.resize(n, 0);
-  column.resize(n, -1), v_end.resize(n, Vec2::Zero());
+  column.resize(n, -1), v_end.resize(n, Vec2::Zero()), density_offset.resize(n, 0);
 }
 
 }  // namespace mitralsph

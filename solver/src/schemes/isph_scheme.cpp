@@ -51,6 +51,7 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
     setShieldVelocity(ps, w.solid, surfaces_, ps.v, shield_);
     restDensities(ps, body_density_, rho0_, rest_);
     computeContinuumDensity(ps, nl, w.W0(), rest_, ps.rho);
+    if (w.step == 0) initialDensityOffsets(ps, rest_, w.solid.density_offset);
   } else {
     computeDensity(ps, nl, w.W0(), rho0_, ps.rho);
   }
@@ -194,7 +195,7 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   in.dirichlet = &dirichlet_;
   in.accel = &accel_;
   in.remove_source_mean = !w.open.empty();
-  if (solid_) in.rest_density = &rest_;
+  if (solid_) in.rest_density = &rest_, in.density_offset = &w.solid.density_offset;
   in.shield = shield;
   if (solid_) in.clamped = &w.solid.clamped, in.side = &shield_.side;
   report.pressure = pressure_.solve(ps, nl, in, w.layout_unchanged || again);

@@ -26,6 +26,7 @@ void World::initSolidState() {
   solid.clamped.assign(n, 0);
   solid.column.assign(n, -1);
   solid.v_end.assign(ps.v.begin(), ps.v.begin() + n);
+  solid.density_offset.assign(n, 0);  // set by the scheme's first step (needs neighbours)
   for (Index i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::elastic) continue;
     const Body& b = scene.bodies[ps.body[i]];

@@ -61,6 +61,8 @@ CheckpointData snapshotWorld(const World& w) {
     cp.ints["solid_clamped"].assign(w.solid.clamped.begin(), w.solid.clamped.begin() + n);
     cp.ints["solid_column"].assign(w.solid.column.begin(), w.solid.column.begin() + n);
     putVec(cp, "solid_v_end", w.solid.v_end, n);
+    cp.reals["solid_density_offset"].assign(w.solid.density_offset.begin(),
+                                            w.solid.density_offset.begin() + n);
   }
   return cp;
 }
@@ -106,6 +108,13 @@ void restoreWorld(World& w, const CheckpointData& cp) {
     const auto& col = cp.ints.at("solid_column");
     w.solid.column.assign(col.begin(), col.end());
     getVec(cp, "solid_v_end", w.solid.v_end, n);
+    // (absent from checkpoints written before it: no offset, the density error as it was)
+    w.solid.density_offset.assign(n, 0);
+    if (auto it = cp.reals.find("solid_density_offset"); it != cp.reals.end()) {
+      if (it->second.size() != static_cast<std::size_t>(n))
+        throw std::runtime_error("checkpoint: array 'solid_density_offset' has the wrong size");
+      w.solid.density_offset = it->second;
+    }
   }
   w.t = cp.meta.at("t").get<Real>();
   w.step = cp.meta.at("step").get<long>();

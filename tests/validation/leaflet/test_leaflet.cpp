@@ -1,7 +1,8 @@
 // The paper's case (Table I) at test resolution, for the first part of the opening phase: the
 // leaflet (elastic, incompressible, in the fluid's projection, sub-stepped) must open
 // downstream while the inlet flow is positive, no fluid particle may cross it, the clamp must
-// hold, and the volume of fluid and solid must stay within 0.5% of the channel's.
+// hold, the volume of fluid and solid must stay within 0.5% of the channel's, the flow rate
+// downstream of it must be the inflow's, and it must move with the flow from the start.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <map>
 
+#include "mitralsph/io/result_series.hpp"
 #include "mitralsph/sim/particle_builder.hpp"
 #include "validation/channel_run.hpp"
 
@@ -38,7 +40,7 @@ struct BodyFrame {
 
 TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   namespace fs = std::filesystem;
-  const double end = 0.06, interval = 0.01;
+  const double end = 0.12, interval = 0.01;
   const Scene scene = loadScene(leafletScene(end, interval));
   const fs::path out =
       fs::temp_directory_path() / ("mitralsph_leaflet_" + std::to_string(::getpid()) + ".h5");
@@ -56,7 +58,7 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished)
       << (sum.diagnosis ? sum.diagnosis->toJson().dump(2) : std::string("no diagnosis"));
   // No fluid particle ends a step across the leaflet. The projection alone let 12 through in
-  // these 0.06 s at this resolution (2 solid particles across; measured 2026-12-21 with
+  // the first 0.06 s at this resolution (2 solid particles across; measured 2026-12-21 with
   // method.no_penetration false); the contact guard (leaflet_guard.hpp) puts back those the
   // step left inside the leaflet or behind it, and the count of the side flips after it is
   // independent of it (sideOfSurfaces on the moved particles).
@@ -130,6 +132,76 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   }
   EXPECT_GT(prev - first.at(tip)[0], 1e-3) << "the leaflet did not open";
 
+  // The flow rate through the section 4.5 cm downstream of the leaflet (the default scene's
+  // mid_channel probe) is the inflow's: the fluid and the leaflet are incompressible, so what
+  // enters leaves. Against the peak inflow rate (0.1 m/s over the half channel). When the
+  // pressure equation's source mean was taken over the fluid's rows alone, by count, it ran
+  // 10.8% of the peak above the inflow at t = 0.1 s (measured 2026-12-21); the volume-weighted
+  // mean over fluid and solid rows keeps it within 1.1%.
+  const auto tq = readResultSeries(out, "probes/mid_channel/time");
+  const auto q = readResultSeries(out, "probes/mid_channel/flow_rate");
+  ASSERT_TRUE(tq && q);
+  ASSERT_EQ(q->rows(), tq->rows());
+  const double peak = 0.1 * H;
+  double worst_rate = 0;
+  for (std::size_t k = 0; k < q->rows(); ++k) {
+    const double t = tq->values[k];
+    const double inflow = scene.domain.left.velocity.scalarAt(t) * H;
+    const double err = (q->values[k] - inflow) / peak;
+    std::printf(
+        "[leaflet] t = %.3f s  mid-channel flow rate %.4e m^2/s, inflow %.4e: %+.2f%% "
+        "of the peak\n",
+        t, q->values[k], inflow, 100 * err);
+    worst_rate = std::max(worst_rate, std::abs(err));
+  }
+  EXPECT_LT(worst_rate, 0.015);
+
+  std::error_code ec;
+  fs::remove(out, ec);
+  fs::remove(xdmfPathFor(out), ec);
+}
+
+// The leaflet moves with the flow it is in from the first step. It nearly closes the channel
+// (19 of 20 mm), so its mean velocity times its length is about the inflow rate (less what
+// passes over the tip, more where the fluid next to it lags it: leaflet_guard.hpp). The
+// summation density where
+// its lattice meets the fluid's is off by up to 2.5% at t = 0, an error of the discretisation;
+// while the density-invariant source corrected it as if it were a compression, the leaflet
+// ran at 7x the flow at t = 1 ms and 2.5x at 5 ms (measured 2026-12-21); corrected from the
+// density at t = 0 (SolidState::density_offset) it runs at 1.1-1.3x.
+TEST(Leaflet, MovesWithTheFlowFromTheStart) {
+  namespace fs = std::filesystem;
+  const Scene scene = loadScene(leafletScene(0.005, 0.001));
+  const fs::path out =
+      fs::temp_directory_path() / ("mitralsph_leaflet_start_" + std::to_string(::getpid()) + ".h5");
+  RunOptions opt;
+  opt.output = out;
+  opt.threads = testThreads();
+  Simulation sim(scene, opt);
+  FrameCollector obs;
+  const RunSummary sum = sim.run({}, std::stop_token{}, obs);
+  ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished);
+  const double H = scene.domain.height;
+  const Body& leaflet = scene.bodies[0];
+  Vec2 lo, hi;
+  leaflet.shape.bounds(lo, hi);
+  const double length = hi.y() - lo.y();
+  ASSERT_GE(obs.frames.size(), 5u);
+  double worst = 0;
+  for (const FrameInfo& f : obs.frames) {
+    if (f.time <= 0) continue;
+    const FrameArrays fa = readFrame(out, f.index, {"velocity", "kind"});
+    double u = 0;
+    long n = 0;
+    for (std::size_t i = 0; i < fa.kind.size(); ++i)
+      if (static_cast<Kind>(fa.kind[i]) == Kind::elastic) u += fa.velocity[2 * i], ++n;
+    ASSERT_GT(n, 0);
+    const double ratio = u / n * length / (scene.domain.left.velocity.scalarAt(f.time) * H);
+    std::printf("[leaflet start] t = %.3f s  leaflet flow %.3g of the inflow\n", f.time, ratio);
+    worst = std::max(worst, ratio);
+  }
+  EXPECT_LT(worst, 1.5);
+  EXPECT_GT(worst, 0.5) << "the leaflet does not move with the flow at all";
   std::error_code ec;
   fs::remove(out, ec);
   fs::remove(xdmfPathFor(out), ec);

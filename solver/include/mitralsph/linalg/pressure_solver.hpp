@@ -41,6 +41,10 @@ struct PressureInput {
   // Rest density per real particle where it differs from rho0 (an elastic body's material);
   // null: rho0 everywhere. Rows of elastic particles take no density-bias correction.
   const std::vector<Real>* rest_density = nullptr;
+  // Per real particle, added to its rest density as the reference the density error is
+  // measured from (SolidState::density_offset: the discretisation's error at t = 0); null:
+  // none.
+  const std::vector<Real>* density_offset = nullptr;
   // Fluid pairs across a thin body: left out of the Laplacian (dp/dn = 0 on each side).
   const FluidShield* shield = nullptr;
   // Per real particle, nonzero where an elastic particle is clamped: it never moves, so the

@@ -19,4 +19,10 @@ void restDensities(const ParticleSet& ps, const std::vector<Real>& body_density,
 void computeContinuumDensity(const ParticleSet& ps, const NeighborList& nl, Real W0,
                              const std::vector<Real>& rest, std::vector<Real>& rho);
 
+// The summation density's error at t = 0 per real particle (SolidState::density_offset):
+// rho - rest for elastic particles, and for fluid particles rho - rest less its mean over the
+// fluid (the lattice's own bias, which the pressure equation removes). Others: 0.
+void initialDensityOffsets(const ParticleSet& ps, const std::vector<Real>& rest,
+                           std::vector<Real>& offset);
+
 }  // namespace mitralsph

@@ -22,6 +22,14 @@ struct SolidState {
   // the step / dt: what the fluid sees of the solid), v_end the velocity at the end of the
   // last sub-step, where the next sub-steps start. The two are equal without sub-stepping.
   std::vector<Vec2> v_end;
+  // Where a body's lattice meets the fluid's, the summation density of the particles on both
+  // sides of the interface is off their rest density by up to 2.5% at t = 0 (a coarse kernel
+  // over two lattices and the cut cells between them): a property of the discretisation, not
+  // a compression. Per real particle (fluid too), that error at t = 0 (kg/m^3; the fluid's
+  // less its mean over the fluid, which the pressure equation removes anyway), so that the
+  // density-invariant source corrects only what changed since; zero for particles that
+  // entered later (a full lattice) and for a run resumed from a checkpoint without it.
+  std::vector<Real> density_offset;
 
   bool empty() const { return S.empty(); }
   // Reorders like ParticleSet::permute (entry k takes the old entry order[k]); no-op if empty.

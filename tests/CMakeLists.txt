@@ -27,6 +27,8 @@ endif()
 # Benchmark tools (tests/bench/README.md): built with the tests, never run by ctest.
 add_executable(mitralsph_step_profile ${CMAKE_CURRENT_SOURCE_DIR}/bench/step_profile.cpp)
 target_link_libraries(mitralsph_step_profile PRIVATE mitralsph_solver)
+add_executable(mitralsph_projection_check ${CMAKE_CURRENT_SOURCE_DIR}/bench/projection_check.cpp)
+target_link_libraries(mitralsph_projection_check PRIVATE mitralsph_solver)
 
 # Python tests (schema, HDF5 readers, CLI, server end to end) run with Debian's interpreter.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/py)

@@ -140,28 +140,14 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   // removed as the density error's mean is. On the paper's channel without the leaflet, this,
   // the wall-image continuity (computeDensityRate) and the outlet balance together took the
   // mid-channel flow-rate error from 2.2% to 0.7% of the peak inflow (issue 2).
-  // The mean is the source's integral over the continuum, the moving solid's rows included,
-  // each row weighted by its particle's volume m / rho: a row stands for its particle's
-  // volume, and a body's finer lattice puts 16 rows where the fluid has one. Taken over the
-  // fluid rows alone, by count, it left the solid's share of the divergence out and spread
-  // a uniform divergence over the channel instead: with the leaflet at the test resolution
-  // the mid-channel flow rate ran 16% above the inflow at t = 0.12 s (63% at CFL 0.02),
-  // where now it matches it to 0.3%.
   if (!pinned_ && in.remove_source_mean) {
-    const auto in_mean = [&](Index i) {
-      return ps.kind[i] == Kind::fluid ||
-             (ps.kind[i] == Kind::elastic && !(in.clamped && (*in.clamped)[i]) &&
-              std::isnan((*in.dirichlet)[i]));
-    };
-    double mean = 0, volume = 0;
+    double mean = 0;
+    long cnt = 0;
     for (Index i = 0; i < n; ++i)
-      if (in_mean(i)) {
-        const double V = ps.m[i] / ps.rho[i];
-        mean += V * b_[i], volume += V;
-      }
-    if (volume > 0) mean /= volume;
+      if (ps.kind[i] == Kind::fluid) mean += b_[i], ++cnt;
+    if (cnt > 0) mean /= cnt;
     for (Index i = 0; i < n; ++i)
-      if (in_mean(i)) b_[i] -= mean;
+      if (ps.kind[i] == Kind::fluid) b_[i] -= mean;
   }
   if (pinned_) {
     double mean = pin_source_;

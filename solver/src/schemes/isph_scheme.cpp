@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/operators/body_force.hpp"
@@ -38,22 +39,13 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   // 0. Neighbourhood at x_t, summation density (Eq. 9). Buffer velocities are those at t,
   //    set at the end of the previous step.
   if (w.step == 0) prepareOpenBoundaries(w.open, ps, w.t, w.solid.empty());
-  w.rebuildNeighbourhood();
+  neighbourhoodAndDensity(w);
   relaxation_dt_ = referenceTimeStep(w);
   const NeighborList& nl = w.nl;
   const Index n = ps.n_real;
   if (solid_) {
-    // The fluid pairs that reach through a thin body: they see the body instead
-    // (leaflet_guard.hpp); the shield also keeps which side of it the fluid near it is on
-    // (to count crossings).
-    surfaces_ = buildMidSurfaces(ps, w.solid);
-    shieldAcrossSurfaces(ps, nl, surfaces_, 2 * w.disc.h, shield_);
     setShieldVelocity(ps, w.solid, surfaces_, ps.v, shield_);
-    restDensities(ps, body_density_, rho0_, rest_);
-    computeContinuumDensity(ps, nl, w.W0(), rest_, ps.rho);
     if (w.step == 0) initialDensityOffsets(ps, rest_, w.solid.density_offset);
-  } else {
-    computeDensity(ps, nl, w.W0(), rho0_, ps.rho);
   }
 
   // 1. Predictor (Eqs. 14, 17): u* = u_t + dt (T_f + g) for the fluid; boundaries keep
@@ -168,21 +160,6 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   computeDensityRate(ps, nl, u_star_, drho_, shield);
 
   // 3. Pressure Poisson equation (Eqs. 13, 22), boundary rows from the boundaries.
-  dirichlet_.assign(n, std::numeric_limits<Real>::quiet_NaN());
-  accel_.assign(n, Vec2::Zero());
-  for (const OpenBoundary& ob : w.open)
-    for (Index i = 0; i < n; ++i) {
-      if (ps.kind[i] != ob.kind() || ob.frame().xi(ps.x[i]) >= 0) continue;
-      if (ob.isInlet())
-        accel_[i] = ob.acceleration(ps.x[i], w.t);
-      else
-        dirichlet_[i] = ob.outletPressure();
-    }
-  PressureInput in;
-  in.rho0 = rho0_;
-  in.dt = dt;
-  in.eta2 = w.eta2();
-  in.g = g;
   // The density error's share per step: the paper corrects all of it in every step (1). Its
   // correcting velocity, dt grad(p) / rho with p ~ (rho0 - rho) / dt^2, grows like 1/dt at a
   // fixed error, so a step shorter than the CFL limit's made the coupled leaflet less stable
@@ -190,14 +167,8 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   // error is corrected over the reference step's time whatever the step (a relaxation in
   // time); at the default CFL it is the paper's 1 but on the steps shortened to land on an
   // output.
-  in.relaxation = w.scene.method.density_relaxation * std::min<Real>(1, dt / relaxation_dt_);
-  in.drho = &drho_;
-  in.dirichlet = &dirichlet_;
-  in.accel = &accel_;
-  in.remove_source_mean = !w.open.empty();
-  if (solid_) in.rest_density = &rest_, in.density_offset = &w.solid.density_offset;
-  in.shield = shield;
-  if (solid_) in.clamped = &w.solid.clamped, in.side = &shield_.side;
+  const PressureInput in = pressureInput(
+      w, dt, g, w.scene.method.density_relaxation * std::min<Real>(1, dt / relaxation_dt_), true);
   report.pressure = pressure_.solve(ps, nl, in, w.layout_unchanged || again);
   if (!report.pressure.converged) return false;
 
@@ -218,6 +189,90 @@ bool IsphScheme::project(World& w, Real dt, const Vec2& g, bool again, StepRepor
   }
   ps.syncImages(ps.v);
   return true;
+}
+
+// Step 0: the neighbourhood at the current positions, the thin bodies' mid-surfaces and the
+// pairs they shield, and the summation density (Eq. 9; in volume form with elastic bodies).
+void IsphScheme::neighbourhoodAndDensity(World& w) {
+  ParticleSet& ps = w.ps;
+  w.rebuildNeighbourhood();
+  if (solid_) {
+    // The fluid pairs that reach through a thin body: they see the body instead
+    // (leaflet_guard.hpp); the shield also keeps which side of it the fluid near it is on
+    // (to count crossings).
+    surfaces_ = buildMidSurfaces(ps, w.solid);
+    shieldAcrossSurfaces(ps, w.nl, surfaces_, 2 * w.disc.h, shield_);
+    restDensities(ps, body_density_, rho0_, rest_);
+    computeContinuumDensity(ps, w.nl, w.W0(), rest_, ps.rho);
+  } else {
+    computeDensity(ps, w.nl, w.W0(), rho0_, ps.rho);
+  }
+}
+
+// The pressure equation's input for this step's particles, from drho_: the outlets' pressure
+// rows and (`accelerating`) the inlets' acceleration, which their buffer rows extrapolate.
+PressureInput IsphScheme::pressureInput(World& w, Real dt, const Vec2& g, Real relaxation,
+                                        bool accelerating) {
+  const ParticleSet& ps = w.ps;
+  const Index n = ps.n_real;
+  dirichlet_.assign(n, std::numeric_limits<Real>::quiet_NaN());
+  accel_.assign(n, Vec2::Zero());
+  for (const OpenBoundary& ob : w.open)
+    for (Index i = 0; i < n; ++i) {
+      if (ps.kind[i] != ob.kind() || ob.frame().xi(ps.x[i]) >= 0) continue;
+      if (!ob.isInlet())
+        dirichlet_[i] = ob.outletPressure();
+      else if (accelerating)
+        accel_[i] = ob.acceleration(ps.x[i], w.t);
+    }
+  PressureInput in;
+  in.rho0 = rho0_;
+  in.dt = dt;
+  in.eta2 = w.eta2();
+  in.g = g;
+  in.relaxation = relaxation;
+  in.drho = &drho_;
+  in.dirichlet = &dirichlet_;
+  in.accel = &accel_;
+  // With elastic bodies the source's mean stays. Taken over the fluid's rows it left the
+  // solid's share of the divergence out and spread a uniform divergence over the channel
+  // instead: over the default scene's period the mid-channel flow rate ran up to 69% of the
+  // peak inflow off the inflow (rms 22%), now 8.7% (rms 3.9%). Weighted by volume over fluid
+  // and solid rows it was right at the test resolution but 93% off in the default scene, whose
+  // period then stopped at t = 0.30 s (measured 2026-12-21).
+  in.remove_source_mean = !w.open.empty() && !solid_;
+  if (solid_) in.rest_density = &rest_, in.density_offset = &w.solid.density_offset;
+  in.shield = shield_.active() ? &shield_ : nullptr;
+  if (solid_) in.clamped = &w.solid.clamped, in.side = &shield_.side;
+  return in;
+}
+
+Real IsphScheme::reproject(World& w, Real dt, bool correct_solid) {
+  ParticleSet& ps = w.ps;
+  neighbourhoodAndDensity(w);
+  const Index n = ps.n_real;
+  const FluidShield* shield = shield_.active() ? &shield_ : nullptr;
+  u_star_.assign(ps.v.begin(), ps.v.end());
+  ps.syncImages(u_star_);
+  if (shield) setShieldVelocity(ps, w.solid, surfaces_, u_star_, shield_);
+  computeDensityRate(ps, w.nl, u_star_, drho_, shield);
+  // The velocity's divergence alone (no density error, no body force, inlets held): what the
+  // projection removes from a field that has none left should be nothing.
+  const PressureInput in = pressureInput(w, dt, Vec2::Zero(), 0, false);
+  if (!pressure_.solve(ps, w.nl, in, w.layout_unchanged).converged)
+    throw std::runtime_error("reproject: the pressure equation did not converge");
+  ps.v = u_star_;
+  computePressureAcceleration(ps, w.nl, w.scene.method.pressure_gradient, dp_, shield);
+  Real change = 0;
+  for (Index i = 0; i < n; ++i) {
+    const bool solid = correct_solid && ps.kind[i] == Kind::elastic && !w.solid.clamped[i];
+    if (ps.kind[i] != Kind::fluid && !solid) continue;
+    ps.v[i] += dt * dp_[i];
+    if (solid) w.solid.v_end[i] = ps.v[i];
+    change = std::max(change, (ps.v[i] - u_star_[i]).norm());
+  }
+  ps.syncImages(ps.v);
+  return change;
 }
 
 std::size_t IsphScheme::scratchBytes() const {

@@ -146,7 +146,7 @@ void patchArtificialStress(const SolidPatch& patch, std::vector<Mat2>& R) {
   // difference form, blind to a uniform level). So the artificial stress is the deviatoric
   // stress's alone. Built from the total stress it depended on the pressure's gauge (the tip
   // moved 0.6 um in 0.06 s with the outlet at +1 bar) and fed the projection's pressure noise
-  // back into the solid: with solid_substeps off the run stopped after 128 steps, 262 now.
+  // back into the solid: with solid_substeps off the run stopped at step 128, 262 without.
   for (Index a = 0; a < n; ++a)
     R[a] = artificialStress(patch.S[a].inPlane(), patch.rho[a], patch.eps[a]);
 }

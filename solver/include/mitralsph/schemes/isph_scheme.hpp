@@ -35,6 +35,13 @@ class IsphScheme {
   // The elastic bodies' sub-stepper; null without elastic bodies in the fluid.
   const SolidSubstepper* solid() const { return solid_.get(); }
   std::size_t scratchBytes() const;
+  // A diagnostic of the projection itself: applies it once more to the velocity the world
+  // has, at its positions and without advancing time (the divergence source alone, inlets
+  // held), and returns the largest change of a fluid or moving solid particle's velocity.
+  // An exact projection leaves a projected field as it is; repeated, an approximate one
+  // should shrink the change (tests/bench/projection_check.cpp measures by how much).
+  // Without `correct_solid` the elastic bodies keep their velocity (a moving wall to it).
+  Real reproject(World& w, Real dt, bool correct_solid = true);
 
  private:
   Real mu_, rho0_;
@@ -44,6 +51,8 @@ class IsphScheme {
   std::vector<Real> body_density_, body_spacing_, rest_;
   std::vector<signed char> side_after_;
   bool project(World& w, Real dt, const Vec2& g, bool again, StepReport& report);
+  void neighbourhoodAndDensity(World& w);
+  PressureInput pressureInput(World& w, Real dt, const Vec2& g, Real relaxation, bool accelerating);
 
   std::vector<MidSurface> surfaces_;  // the thin bodies' mid-surfaces at t, this step
   FluidShield shield_;                // fluid pairs across a thin body, this step

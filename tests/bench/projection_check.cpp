@@ -1,0 +1,100 @@
+// Whether the projection is a projection: steps a scene, then applies the projection again
+// and again to the velocity it left, positions held (IsphScheme::reproject), and prints one
+// JSON line with the largest velocity change of each repeat, where it was the last time, and
+// the change's growth per repeat over the second half. An exact projection changes nothing
+// after the first; an approximate one (the SPH Laplacian is not the divergence of the SPH
+// gradient) should shrink the change from one repeat to the next. A factor above 1 is a mode
+// the projection amplifies, once per fluid step in a run: the paper's scene at the test
+// resolution shows 1.09 at the leaflet, 0.96 with the solid held (--hold-solid), which is why
+// a run with many projections per unit time (solid_substeps off, a small CFL) blows up
+// (tests/bench/README.md). Never run by ctest.
+//   mitralsph_projection_check SCENE.json [--steps N] [--repeats K] [--hold-solid]
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mitralsph/scene/scene_json.hpp"
+#include "mitralsph/schemes/isph_scheme.hpp"
+#include "mitralsph/schemes/solid_substepper.hpp"
+#include "mitralsph/sim/particle_builder.hpp"
+#include "mitralsph/sim/time_step.hpp"
+#include "mitralsph/sim/world.hpp"
+
+using namespace mitralsph;
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s SCENE.json [--steps N] [--repeats K] [--hold-solid]\n",
+                 argv[0]);
+    return 2;
+  }
+  long steps = 10;
+  int repeats = 40;
+  bool hold_solid = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--hold-solid") hold_solid = true;
+    if (a == "--steps" && i + 1 < argc) steps = std::atol(argv[++i]);
+    if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
+  }
+  std::ifstream in(argv[1]);
+  const Scene scene = loadScene(nlohmann::json::parse(in));
+  if (scene.method.scheme != Method::Scheme::isph) {
+    std::fprintf(stderr, "the projection check needs the ISPH scheme\n");
+    return 2;
+  }
+  World w(scene, buildParticles(scene));
+  IsphScheme isph(w);
+  // The fluid step as a run takes it (the solid's limit only without sub-steps).
+  const auto stepDt = [&] {
+    Real dt = stableTimeStep(w).dt;
+    if (const SolidSubstepper* sub = isph.solid();
+        sub && scene.method.solid_substeps == Method::SolidSubsteps::off)
+      dt = std::min(dt, sub->timeStep());
+    return dt;
+  };
+  for (long s = 0; s < steps; ++s)
+    if (!isph.step(w, stepDt(), false).pressure.converged) {
+      std::fprintf(stderr, "pressure solve failed at step %ld\n", s);
+      return 1;
+    }
+  const Real dt = stepDt();
+  std::vector<double> change;
+  Index where = -1;
+  for (int r = 0; r < repeats; ++r) {
+    const std::vector<Vec2> before(w.ps.v.begin(), w.ps.v.begin() + w.ps.n_real);
+    const std::vector<ParticleId> ids(w.ps.id.begin(), w.ps.id.begin() + w.ps.n_real);
+    change.push_back(isph.reproject(w, dt, !hold_solid));
+    // (reproject may reorder the particles: compare by id)
+    std::vector<Index> at(static_cast<std::size_t>(w.next_id), -1);
+    for (Index i = 0; i < w.ps.n_real; ++i) at[w.ps.id[i]] = i;
+    double best = -1;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const Index i = at[ids[k]];
+      if (i < 0) continue;
+      const double d = (w.ps.v[i] - before[k]).norm();
+      if (d > best) best = d, where = i;
+    }
+  }
+  // Growth per repeat over the second half (the first repeats carry what the last step left).
+  const int a = repeats / 2, b = repeats - 1;
+  const double growth =
+      b > a && change[a] > 0 ? std::pow(change[b] / change[a], 1.0 / (b - a)) : 0.0;
+  nlohmann::json out = {{"particles", w.ps.n_real},
+                        {"steps", steps},
+                        {"t", w.t},
+                        {"dt", dt},
+                        {"hold_solid", hold_solid},
+                        {"change", change},
+                        {"growth_per_repeat", growth}};
+  if (where >= 0)
+    out["last_largest"] = {{"x", w.ps.x[where].x()},
+                           {"y", w.ps.x[where].y()},
+                           {"kind", static_cast<int>(w.ps.kind[where])}};
+  std::cout << out.dump() << "\n";
+  return 0;
+}

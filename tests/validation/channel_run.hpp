@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stop_token>
 #include <string>
@@ -68,6 +69,33 @@ inline int testThreads() {
   const char* s = std::getenv("MITRALSPH_TEST_THREADS");
   return s && std::atoi(s) > 0 ? std::atoi(s) : 1;
 }
+
+// A scene run through Simulation to a result file in the temp folder (named for `name` and
+// this process), with the frames it announced; the file and its XDMF sidecar go with it.
+struct FileRun {
+  std::filesystem::path out;
+  std::unique_ptr<Simulation> sim;
+  RunSummary summary;
+  FrameCollector frames;
+
+  FileRun(const Scene& scene, const std::string& name)
+      : out(std::filesystem::temp_directory_path() /
+            ("mitralsph_" + name + "_" + std::to_string(::getpid()) + ".h5")) {
+    RunOptions opt;
+    opt.output = out;
+    opt.threads = testThreads();
+    sim = std::make_unique<Simulation>(scene, opt);
+    summary = sim->run({}, std::stop_token{}, frames);
+  }
+  ~FileRun() {
+    sim.reset();  // closes the file
+    std::error_code ec;
+    std::filesystem::remove(out, ec);
+    std::filesystem::remove(xdmfPathFor(out), ec);
+  }
+  FileRun(const FileRun&) = delete;
+  FileRun& operator=(const FileRun&) = delete;
+};
 
 inline ChannelRun runChannel(const nlohmann::json& scene_json, const std::string& name) {
   namespace fs = std::filesystem;

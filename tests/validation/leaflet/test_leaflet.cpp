@@ -4,7 +4,6 @@
 // hold, the volume of fluid and solid must stay within 0.5% of the channel's, the flow rate
 // downstream of it must stay near the inflow's, and it must move with the flow from the start.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -39,17 +38,13 @@ struct BodyFrame {
 };
 
 TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
-  namespace fs = std::filesystem;
   const double end = 0.12, interval = 0.01;
   const Scene scene = loadScene(leafletScene(end, interval));
-  const fs::path out =
-      fs::temp_directory_path() / ("mitralsph_leaflet_" + std::to_string(::getpid()) + ".h5");
-  RunOptions opt;
-  opt.output = out;
-  opt.threads = testThreads();
-  Simulation sim(scene, opt);
-  FrameCollector obs;
-  const RunSummary sum = sim.run({}, std::stop_token{}, obs);
+  const FileRun run(scene, "leaflet");
+  const Simulation& sim = *run.sim;
+  const RunSummary& sum = run.summary;
+  const FrameCollector& obs = run.frames;
+  const std::filesystem::path& out = run.out;
   std::printf(
       "[leaflet] %ld steps, %ld solid sub-steps, %ld particles, %.1f s wall, "
       "%ld crossings, %ld fluid particles put back out of the leaflet\n",
@@ -156,10 +151,6 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
     worst_rate = std::max(worst_rate, std::abs(err));
   }
   EXPECT_LT(worst_rate, 0.075);
-
-  std::error_code ec;
-  fs::remove(out, ec);
-  fs::remove(xdmfPathFor(out), ec);
 }
 
 // The leaflet moves with the flow it is in from the first step. It nearly closes the channel
@@ -171,17 +162,11 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
 // ran at 7x the flow at t = 1 ms and 2.5x at 5 ms (measured 2026-12-21); corrected from the
 // density at t = 0 (SolidState::density_offset) it runs at 1.1-1.3x.
 TEST(Leaflet, MovesWithTheFlowFromTheStart) {
-  namespace fs = std::filesystem;
   const Scene scene = loadScene(leafletScene(0.005, 0.001));
-  const fs::path out =
-      fs::temp_directory_path() / ("mitralsph_leaflet_start_" + std::to_string(::getpid()) + ".h5");
-  RunOptions opt;
-  opt.output = out;
-  opt.threads = testThreads();
-  Simulation sim(scene, opt);
-  FrameCollector obs;
-  const RunSummary sum = sim.run({}, std::stop_token{}, obs);
-  ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished);
+  const FileRun run(scene, "leaflet_start");
+  ASSERT_EQ(run.summary.outcome, RunSummary::Outcome::finished);
+  const FrameCollector& obs = run.frames;
+  const std::filesystem::path& out = run.out;
   const double H = scene.domain.height;
   const Body& leaflet = scene.bodies[0];
   Vec2 lo, hi;
@@ -203,9 +188,6 @@ TEST(Leaflet, MovesWithTheFlowFromTheStart) {
   }
   EXPECT_LT(worst, 1.5);
   EXPECT_GT(worst, 0.5) << "the leaflet does not move with the flow at all";
-  std::error_code ec;
-  fs::remove(out, ec);
-  fs::remove(xdmfPathFor(out), ec);
 }
 
 }  // namespace

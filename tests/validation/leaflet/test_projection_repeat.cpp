@@ -6,6 +6,7 @@
 // to the projection). With the leaflet's own correction the change grows 1.09x per repeat
 // (printed, not asserted: issue 3's small-step instability, tests/bench/projection_check.cpp).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstdio>
@@ -16,13 +17,15 @@
 #include "mitralsph/sim/particle_builder.hpp"
 #include "mitralsph/sim/time_step.hpp"
 #include "mitralsph/sim/world.hpp"
+#include "validation/channel_run.hpp"
 
-namespace mitralsph {
+namespace mitralsph::validation {
 namespace {
 
 // The change's growth per repeat over repeats 10..20, after 20 fluid steps at the test
 // resolution (fluid 1 mm, leaflet 0.25 mm).
 double growthPerRepeat(bool leaflet, bool hold_solid) {
+  omp_set_num_threads(testThreads());  // (what Simulation does with RunOptions::threads)
   nlohmann::json s = {{"resolution", {{"dx", 1e-3}}}};
   s["bodies"] = nlohmann::json::array();
   if (leaflet) {
@@ -55,4 +58,4 @@ TEST(Projection, RepeatedItShrinksWhatItChangesInTheFluid) {
 }
 
 }  // namespace
-}  // namespace mitralsph
+}  // namespace mitralsph::validation

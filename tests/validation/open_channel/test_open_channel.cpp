@@ -4,7 +4,6 @@
 // through a mid-channel section must match the inlet's within 1% of the peak inflow at every
 // output (issue 2; printed at every output).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -17,7 +16,6 @@ namespace mitralsph::validation {
 namespace {
 
 TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
-  namespace fs = std::filesystem;
   const double dx = 1e-3;  // 20 particles across the 2 cm half channel (test resolution)
   const nlohmann::json scene_json = {
       {"bodies", nlohmann::json::array()},
@@ -26,14 +24,10 @@ TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
       {"time", {{"end", 1.0}, {"output_interval", 0.02}}},
   };
   const Scene scene = loadScene(scene_json);
-  const fs::path out =
-      fs::temp_directory_path() / ("mitralsph_open_channel_" + std::to_string(::getpid()) + ".h5");
-  RunOptions opt;
-  opt.output = out;
-  opt.threads = testThreads();
-  Simulation sim(scene, opt);
-  FrameCollector obs;
-  const RunSummary sum = sim.run({}, std::stop_token{}, obs);
+  const FileRun run(scene, "open_channel");
+  const RunSummary& sum = run.summary;
+  const FrameCollector& obs = run.frames;
+  const std::filesystem::path& out = run.out;
   std::printf("[open channel] %ld steps, %ld particles, %.1f s wall, %.3g particle-steps/s\n",
               sum.steps, sum.particles, sum.wall_s, sum.particle_steps_per_s);
   ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished)
@@ -78,9 +72,6 @@ TEST(OpenChannel, ReversingSineInletKeepsParticleCountAndRunsAFullPeriod) {
       "[open channel] max fluid-count change %.3f%%, max flux mismatch %.2f%% of peak "
       "(bound 1%%)\n",
       100 * worst_count, 100 * worst_flux);
-  std::error_code ec;
-  fs::remove(out, ec);
-  fs::remove(xdmfPathFor(out), ec);
 }
 
 }  // namespace

@@ -131,7 +131,8 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   // or the imbalance lands as a point source on the pinned particle.
   // (For a symmetric operator the consistent source sums to zero over all fluid rows, the
   // pinned one's included; the mean is then zero and nothing changes.)
-  // (remove_source_mean: the scheme asks for it where the fluid has open sides.) With an
+  // (remove_source_mean: the scheme asks for it where the fluid has open sides and no elastic
+  // bodies; isph_scheme.cpp says why not with them.) With an
   // outlet (a Dirichlet row) the system is regular and a source with a non-zero mean
   // over the fluid is solvable: its response is a parabolic pressure and a uniform divergence
   // that drains through the outlet. The fluid is incompressible and the open sides' flow rates

@@ -64,7 +64,10 @@ def test_a_job_runs_as_a_slurm_job_with_sse_to_completion_and_its_hdf5_result(
     snapshots = [e["data"]["frame"] for e in events if e["event"] == "snapshot"]
     assert snapshots == list(range(7)), snapshots  # t = 0, 0.05 ... 0.3
 
-    # It ran in Slurm, not in the server.
+    # It ran in Slurm, not in the server. (The API says succeeded once the run has written its
+    # end, which can be while Slurm still reaps it: COMPLETING.)
+    wait_until(lambda: [state for _, state in slurm_jobs(cluster, job["id"])] == ["COMPLETED"], 30,
+               what="Slurm to list the job COMPLETED")
     runs = slurm_jobs(cluster, job["id"])
     assert [state for _, state in runs] == ["COMPLETED"], runs
     done = client.get(f"/v1/jobs/{job['id']}").json()

@@ -447,12 +447,13 @@ void SlurmExecutor::pollOnce() {
       job.status = JobStatus::running;
     }
     readLog(job, t);
-    // A run that wrote its normal end record has ended (it closed its result first), whatever
-    // squeue shows meanwhile: missing, or still RUNNING / COMPLETING while Slurm reaps it. It
-    // finishes now rather than at Slurm's pace, or the API shows it running beside the task
-    // that took its slot (3 running in a study capped at 2: twice in CI, squeue lagging once
-    // and listing the ended task COMPLETING once).
-    if ((!st || st->phase == SlurmPhase::running) && t.run_end &&
+    // A run that wrote its normal end record has ended (it closed its result first): once
+    // squeue no longer lists it, or lists it COMPLETING (its processes being reaped, its slot
+    // already given to the next task of its array), it finishes now rather than at Slurm's
+    // pace, or the API shows it running beside the task that took its slot (3 running in a
+    // study capped at 2, in CI). While squeue says RUNNING it still holds its slot, and the
+    // server's count of jobs in Slurm (the cap) keeps it.
+    if ((!st || st->state == "COMPLETING") && t.run_end &&
         t.run_end->value("outcome", "") == "finished" && !job.cancel_requested && !t.cancel_sent) {
       SlurmJobState s;
       s.slurm_id = t.slurm_id;

@@ -66,19 +66,9 @@ int main(int argc, char** argv) {
   std::vector<double> change;
   Index where = -1;
   for (int r = 0; r < repeats; ++r) {
-    const std::vector<Vec2> before(w.ps.v.begin(), w.ps.v.begin() + w.ps.n_real);
-    const std::vector<ParticleId> ids(w.ps.id.begin(), w.ps.id.begin() + w.ps.n_real);
-    change.push_back(isph.reproject(w, dt, !hold_solid));
-    // (reproject may reorder the particles: compare by id)
-    std::vector<Index> at(static_cast<std::size_t>(w.next_id), -1);
-    for (Index i = 0; i < w.ps.n_real; ++i) at[w.ps.id[i]] = i;
-    double best = -1;
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      const Index i = at[ids[k]];
-      if (i < 0) continue;
-      const double d = (w.ps.v[i] - before[k]).norm();
-      if (d > best) best = d, where = i;
-    }
+    const IsphScheme::Reprojection rep = isph.reproject(w, dt, !hold_solid);
+    change.push_back(rep.change);
+    where = rep.particle;
   }
   // Growth per repeat over the second half (the first repeats carry what the last step left).
   const int a = repeats / 2, b = repeats - 1;

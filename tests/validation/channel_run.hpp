@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -98,22 +97,13 @@ struct FileRun {
 };
 
 inline ChannelRun runChannel(const nlohmann::json& scene_json, const std::string& name) {
-  namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() /
-                       ("mitralsph_validation_" + name + "_" + std::to_string(::getpid()) + ".h5");
   ChannelRun run;
   {
-    const Scene scene = loadScene(scene_json);
-    RunOptions opt;
-    opt.output = out;
-    opt.threads = testThreads();
-    Simulation sim(scene, opt);
-    FrameCollector obs;
-    const auto t0 = std::chrono::steady_clock::now();
-    run.summary = sim.run({}, std::stop_token{}, obs);
-    run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (const FrameInfo& f : obs.frames) {
-      const FrameArrays fa = readFrame(out, f.index, {"position", "velocity", "kind"});
+    const FileRun file(loadScene(scene_json), "validation_" + name);
+    run.summary = file.summary;
+    run.wall_s = file.summary.wall_s;
+    for (const FrameInfo& f : file.frames.frames) {
+      const FrameArrays fa = readFrame(file.out, f.index, {"position", "velocity", "kind"});
       EXPECT_NEAR(fa.info.time, f.time, 1e-12) << "frame " << f.index;
       FluidFrame ff;
       ff.time = fa.info.time;
@@ -128,9 +118,6 @@ inline ChannelRun runChannel(const nlohmann::json& scene_json, const std::string
       run.frames[f.index] = std::move(ff);
     }
   }
-  std::error_code ec;
-  fs::remove(out, ec);
-  fs::remove(xdmfPathFor(out), ec);
   std::printf("[%s] %ld steps, %ld particles, %.2f s wall on %d thread(s), %.3g particle-steps/s\n",
               name.c_str(), run.summary.steps, run.summary.particles, run.wall_s, testThreads(),
               run.summary.particle_steps_per_s);

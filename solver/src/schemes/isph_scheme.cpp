@@ -247,7 +247,7 @@ PressureInput IsphScheme::pressureInput(World& w, Real dt, const Vec2& g, Real r
   return in;
 }
 
-Real IsphScheme::reproject(World& w, Real dt, bool correct_solid) {
+IsphScheme::Reprojection IsphScheme::reproject(World& w, Real dt, bool correct_solid) {
   ParticleSet& ps = w.ps;
   neighbourhoodAndDensity(w);
   const Index n = ps.n_real;
@@ -263,16 +263,16 @@ Real IsphScheme::reproject(World& w, Real dt, bool correct_solid) {
     throw std::runtime_error("reproject: the pressure equation did not converge");
   ps.v = u_star_;
   computePressureAcceleration(ps, w.nl, w.scene.method.pressure_gradient, dp_, shield);
-  Real change = 0;
+  Reprojection r;
   for (Index i = 0; i < n; ++i) {
     const bool solid = correct_solid && ps.kind[i] == Kind::elastic && !w.solid.clamped[i];
     if (ps.kind[i] != Kind::fluid && !solid) continue;
     ps.v[i] += dt * dp_[i];
     if (solid) w.solid.v_end[i] = ps.v[i];
-    change = std::max(change, (ps.v[i] - u_star_[i]).norm());
+    if (const Real d = (ps.v[i] - u_star_[i]).norm(); d > r.change) r.change = d, r.particle = i;
   }
   ps.syncImages(ps.v);
-  return change;
+  return r;
 }
 
 std::size_t IsphScheme::scratchBytes() const {

@@ -41,7 +41,7 @@ double growthPerRepeat(bool leaflet, bool hold_solid) {
   }
   const Real dt = stableTimeStep(w).dt;
   std::vector<double> change;
-  for (int r = 0; r <= 20; ++r) change.push_back(isph.reproject(w, dt, !hold_solid));
+  for (int r = 0; r <= 20; ++r) change.push_back(isph.reproject(w, dt, !hold_solid).change);
   const double g = std::pow(change[20] / change[10], 0.1);
   std::printf("[projection] %s: change %.3g after one repeat, %.3g after 20: %.4f per repeat\n",
               !leaflet     ? "channel without the leaflet"

@@ -37,11 +37,16 @@ class IsphScheme {
   std::size_t scratchBytes() const;
   // A diagnostic of the projection itself: applies it once more to the velocity the world
   // has, at its positions and without advancing time (the divergence source alone, inlets
-  // held), and returns the largest change of a fluid or moving solid particle's velocity.
-  // An exact projection leaves a projected field as it is; repeated, an approximate one
-  // should shrink the change (tests/bench/projection_check.cpp measures by how much).
-  // Without `correct_solid` the elastic bodies keep their velocity (a moving wall to it).
-  Real reproject(World& w, Real dt, bool correct_solid = true);
+  // held), and returns the largest change of a fluid or moving solid particle's velocity and
+  // that particle (its index after the neighbourhood's rebuild). An exact projection leaves a
+  // projected field as it is; repeated, an approximate one should shrink the change
+  // (tests/bench/projection_check.cpp measures by how much). Without `correct_solid` the
+  // elastic bodies keep their velocity (a moving wall to it).
+  struct Reprojection {
+    Real change = 0;
+    Index particle = -1;
+  };
+  Reprojection reproject(World& w, Real dt, bool correct_solid = true);
 
  private:
   Real mu_, rho0_;

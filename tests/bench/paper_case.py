@@ -16,8 +16,9 @@ thickness (2, 3 and 4 particles across; --across) and the fluid's four times tha
 and 0.5 mm for the paper's 0.5 mm leaflet); prints the tip displacement at T/4 at each and the
 observed order p of the finest three, the root of (d1 - d2) / (d2 - d3) = (h1^p - h2^p) /
 (h2^p - h3^p); each coarser run's tip trajectory error against the finest run's (RMS over the
-outputs, of the finest run's largest displacement); runs the coarsest level with the solid not
-sub-cycled and with WCSPH and keeps how they end; writes
+outputs, of the finest run's largest displacement); the same for WCSPH (--wcsph-across, at
+--wcsph-sound-speed) sub-cycled and, at its coarsest level, not, against ISPH's finest run;
+runs ISPH's coarsest level with the solid not sub-cycled and keeps how it ends; writes
 tests/bench/results/paper_convergence.json and the error-against-wall-time chart of the
 paper's case (issue 6), docs/img/paper_error_vs_wall_time.png (--chart).
 Needs Debian's python3-h5py and python3-numpy (and matplotlib for the figures).
@@ -145,32 +146,38 @@ def quarter_period_scene(base, across, method=None):
     return s, dx
 
 
-def convergence(a, results):
-    with open(a.scene) as f:
-        base = json.load(f)
+def ladder(a, base, across_list, method=None, tag="conv"):
+    """The scene to T/4 at each level of `across_list` with `method` added; the runs' rows."""
     T = base["domain"]["left"]["velocity"]["period"]
     rows = []
-    for across in a.across:
-        s, dx = quarter_period_scene(base, across)
-        sp = os.path.join(a.work, "conv_%g.json" % dx)
+    for across in across_list:
+        s, dx = quarter_period_scene(base, across, method)
+        sp = os.path.join(a.work, "%s_%g.json" % (tag, dx))
         with open(sp, "w") as f:
             json.dump(s, f)
         h5 = sp[:-5] + ".h5"
         r = run(a.exe, sp, h5, a.threads)
-        r.update(across=across, fluid_dx=dx, solid_dx=dx / 4, h5=h5)
+        r.update(across=across, fluid_dx=dx, solid_dx=dx / 4, method=method or {})
         rows.append(r)
         if "diagnosis" in r:
-            print("dx %.3f mm: %d particles, stopped at t = %.4f s after %d steps: %s" %
-                  (dx * 1e3, r["particles"], r["t_end"], r["steps"], r["diagnosis"]))
+            print("%s, dx %.3f mm: %d particles, stopped at t = %.4f s after %d steps: %s" %
+                  (tag, dx * 1e3, r["particles"], r["t_end"], r["steps"], r["diagnosis"]))
             continue
         tr = tip_track(h5)
         r["tip"] = tr
         k = int(np.argmin(np.abs(tr[:, 0] - T / 4)))
         r.update(t=float(tr[k, 0]), tip_dx_mm=1e3 * float(tr[k, 1] - tr[0, 1]),
                  tip_dy_mm=1e3 * float(tr[k, 2] - tr[0, 2]))
-        print("dx %.3f mm: %d particles, %d steps, %.0f s wall, tip at t = %.3f s: "
-              "(%+.3f, %+.3f) mm" % (dx * 1e3, r["particles"], r["steps"], r["wall_s"], r["t"],
-                                    r["tip_dx_mm"], r["tip_dy_mm"]))
+        print("%s, dx %.3f mm: %d particles, %d steps, %.0f s wall, tip at t = %.3f s: "
+              "(%+.3f, %+.3f) mm" % (tag, dx * 1e3, r["particles"], r["steps"], r["wall_s"],
+                                    r["t"], r["tip_dx_mm"], r["tip_dy_mm"]), flush=True)
+    return rows
+
+
+def convergence(a, results):
+    with open(a.scene) as f:
+        base = json.load(f)
+    rows = ladder(a, base, a.across)
     order = None
     if len(rows) >= 3 and all("tip_dx_mm" in r for r in rows[-3:]):
         d = [r["tip_dx_mm"] for r in rows[-3:]]
@@ -180,47 +187,54 @@ def convergence(a, results):
     else:
         print("observed order: not measured (%s)" % ("a run stopped before T/4" if len(rows) >= 3
                                                      else "needs three levels"))
-    trajectory_errors(rows)
+    trajectory_errors(rows[:-1], rows[-1])
+    # WCSPH on the same ladder (its sound speed given: checkRunnable asks for one with elastic
+    # bodies), sub-cycled and, at the coarsest level, not; errors against ISPH's finest run.
+    wcsph = {"scheme": "wcsph", "sound_speed": a.wcsph_sound_speed}
+    wrows = ladder(a, base, a.wcsph_across, wcsph, "wcsph") if a.wcsph_across else []
+    if a.wcsph_across:
+        wrows += ladder(a, base, [min(a.wcsph_across)], dict(wcsph, solid_substeps="off"),
+                        "wcsph_off")
+    trajectory_errors(wrows, rows[-1])
     others = other_options(a, base)
-    for r in rows:
-        r.pop("h5", None)
+    for r in rows + wrows:
         if "tip" in r:
             r["tip"] = [[float(v) for v in row] for row in r["tip"]]
     results["convergence"] = {"rows": rows, "observed_order": order, "threads": a.threads,
-                              "other_options": others}
+                              "wcsph_rows": wrows, "other_options": others}
     if a.chart:
-        error_chart(rows, others, a.chart)
+        error_chart(rows, wrows, others, a.chart)
 
 
-def trajectory_errors(rows):
-    """Each run's tip trajectory over [0, T/4] against the finest run's (the last row): the
-    RMS over the outputs of the tip's distance from the finest run's tip, relative to the
-    finest run's largest displacement (the paper's case has no analytic answer; issue 6)."""
-    ref = rows[-1].get("tip")
+def trajectory_errors(rows, ref_row):
+    """Each run's tip trajectory over [0, T/4] against the reference run's (ISPH's finest):
+    the RMS over the outputs of the tip's distance from the reference's tip, relative to the
+    reference's largest displacement (the paper's case has no analytic answer; issue 6)."""
+    ref = ref_row.get("tip")
     if ref is None:
         return
+    ref = np.asarray(ref)
     scale = float(np.max(np.hypot(ref[:, 1] - ref[0, 1], ref[:, 2] - ref[0, 2])))
-    for r in rows[:-1]:
+    for r in rows:
         tr = r.get("tip")
         if tr is None or len(tr) != len(ref):
             continue
+        tr = np.asarray(tr)
         d = np.hypot((tr[:, 1] - tr[0, 1]) - (ref[:, 1] - ref[0, 1]),
                      (tr[:, 2] - tr[0, 2]) - (ref[:, 2] - ref[0, 2]))
         r["trajectory_error"] = float(np.sqrt(np.mean(d ** 2)) / scale)
-        print("%d across: tip trajectory to T/4 off the %d-across run's by %.2f%% (RMS, of its "
-              "largest displacement %.2f mm), %.0f s wall" %
-              (r["across"], rows[-1]["across"], 100 * r["trajectory_error"], 1e3 * scale,
-               r["wall_s"]))
+        print("%s %d across: tip trajectory to T/4 off the %d-across ISPH run's by %.2f%% (RMS, "
+              "of its largest displacement %.2f mm), %.0f s wall" %
+              (json.dumps(r.get("method") or "ISPH"), r["across"], ref_row["across"],
+               100 * r["trajectory_error"], 1e3 * scale, r["wall_s"]))
 
 
 def other_options(a, base):
-    """The chart's other curves at the coarsest level: the solid not sub-cycled
-    (method.solid_substeps "off") and WCSPH. Run, and where they stop or are refused, the
-    solver's own words are kept for the chart."""
+    """The chart's option that does not reach T/4 at the coarsest level: ISPH with the solid
+    not sub-cycled (method.solid_substeps "off"). Run, and where it stops, the solver's own
+    words are kept for the chart."""
     out = []
-    for name, label, method in (
-            ("off", "ISPH, solid_substeps off", {"solid_substeps": "off"}),
-            ("wcsph", "WCSPH", {"scheme": "wcsph"})):
+    for name, label, method in (("off", "ISPH, solid_substeps off", {"solid_substeps": "off"}),):
         s, dx = quarter_period_scene(base, min(a.across), method)
         sp = os.path.join(a.work, "other_%s.json" % name)
         with open(sp, "w") as f:
@@ -238,15 +252,24 @@ def other_options(a, base):
     return out
 
 
-def error_chart(rows, others, path):
+def error_chart(rows, wrows, others, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    pts = [r for r in rows if "trajectory_error" in r]
     fig, ax = plt.subplots(figsize=(7, 4.6))
-    if pts:
-        ax.loglog([r["wall_s"] for r in pts], [100 * r["trajectory_error"] for r in pts], "o-",
-                  label="ISPH, solid sub-cycled (default)")
+    curves = [("ISPH, solid sub-cycled (default)", "o-", rows[:-1])]
+    if wrows:
+        c0 = wrows[0]["method"]["sound_speed"]
+        curves += [("WCSPH (c0 = %g m/s), solid sub-cycled" % c0, "s-",
+                    [r for r in wrows if r["method"].get("solid_substeps") != "off"]),
+                   ("WCSPH (c0 = %g m/s), solid not sub-cycled" % c0, "D",
+                    [r for r in wrows if r["method"].get("solid_substeps") == "off"])]
+    for label, style, rs in curves:
+        pts = [r for r in rs if "trajectory_error" in r]
+        if not pts:
+            continue
+        ax.loglog([r["wall_s"] for r in pts], [100 * r["trajectory_error"] for r in pts], style,
+                  label=label)
         for r in pts:
             ax.annotate("%d across" % r["across"], (r["wall_s"], 100 * r["trajectory_error"]),
                         fontsize=8, textcoords="offset points", xytext=(4, 4))
@@ -255,7 +278,7 @@ def error_chart(rows, others, path):
     note = "\n".join("%s, %d across: %s" % (o["option"], o["across"], o["outcome"][:90])
                       for o in others)
     ax.text(0.02, 0.02, note, transform=ax.transAxes, fontsize=7, va="bottom")
-    ax.set_ylim(1, 100)
+    ax.set_ylim(0.5, 100)
     ax.set_xlabel("wall time to T/4, 1 thread (s)")
     ax.set_ylabel("tip trajectory error to T/4 (% of largest displacement)")
     ax.set_title("The paper's case (default scene), against the finest run. %s" % machine_line(),
@@ -277,6 +300,10 @@ def main():
     ap.add_argument("--convergence", action="store_true", help="tip at T/4 at three resolutions")
     ap.add_argument("--across", type=int, nargs="+", default=[2, 3, 4],
                     help="--convergence: solid particles across the leaflet, coarse to fine")
+    ap.add_argument("--wcsph-across", type=int, nargs="*", default=[2, 3, 4],
+                    help="--convergence: the WCSPH ladder (none: no WCSPH runs)")
+    ap.add_argument("--wcsph-sound-speed", type=float, default=20.0,
+                    help="--convergence: WCSPH's c0 (m/s)")
     ap.add_argument("--chart", default=os.path.join(ROOT, "docs", "img",
                                                     "paper_error_vs_wall_time.png"),
                     help="--convergence: the error-against-wall-time chart ('' for none)")

@@ -1,17 +1,22 @@
 #!/usr/bin/env /usr/bin/python3
-"""Solid sub-cycling against none: the same leaflet scene with method.solid_substeps "auto"
-(one projection per fluid step, the solid sub-stepped inside it) and "off" (one projection per
-solid step), wall time and tip trajectory side by side.
+"""Solid sub-cycling against none (issue 3, item 3): the same leaflet scene with
+method.solid_substeps "auto" (the solid sub-stepped inside each fluid step) and "off" (every
+step a solid step), for each scheme, wall time and tip trajectory side by side.
 
-  /usr/bin/python3 tests/bench/solid_substeps.py [--build build] [--end 0.02] [--out DIR]
+  /usr/bin/python3 tests/bench/solid_substeps.py [--build build] [--end 0.06]
+      [--schemes wcsph isph] [--sound-speed 20] [--out DIR]
 
-Prints the speed-up and the largest tip-trajectory difference relative to the tip's largest
-displacement (issue 3 asks for 1%). The scene is the paper's at the leaflet test's resolution
-(fluid 1 mm, leaflet 0.25 mm); "off" takes a projection every 2.4e-6 s, so keep --end short.
+Prints, per scheme, the speed-up and the largest tip-trajectory difference relative to the
+tip's largest displacement (issue 3 asks for 1%), or where a run stopped and why; writes
+DIR/solid_substeps.json. The scene is the paper's at the leaflet test's resolution (fluid 1 mm,
+leaflet 0.25 mm); "off" takes a step every ~2.5e-6 s (WCSPH at c0 = 20 m/s: about 80 s to
+t = 0.06 s on one core). ISPH's "off" stops within its first ~275 steps: the projection,
+applied again, grows a mode at the leaflet's rows (tests/bench/README.md).
 """
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -22,39 +27,73 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from paper_case import tip_track  # noqa: E402
 
+SUMMARY = re.compile(r"(\d+) particles, (\d+) steps, t = ([0-9.eE+-]+) s")
+REASON = re.compile(r'"message": "([^"]*)"')
+
+
+def run(exe, bodies, scheme, c0, mode, end, out):
+    method = {"scheme": scheme, "solid_substeps": mode}
+    if scheme == "wcsph":
+        method["sound_speed"] = c0
+    scene = {"resolution": {"dx": 1e-3}, "bodies": bodies, "method": method,
+             "time": {"end": end, "output_interval": end / 6}}
+    stem = os.path.join(out, "%s_%s" % (scheme, mode))
+    with open(stem + ".json", "w") as f:
+        json.dump(scene, f)
+    t0 = time.time()
+    p = subprocess.run([exe, "run", stem + ".json", "-o", stem + ".h5", "--threads", "1"],
+                       capture_output=True, text=True)
+    wall = time.time() - t0
+    text = p.stdout + p.stderr
+    m, why = SUMMARY.search(text), REASON.search(text)
+    return {"scheme": scheme, "mode": mode, "sound_speed": c0 if scheme == "wcsph" else None,
+            "finished": p.returncode == 0, "wall_s": wall,
+            "steps": int(m.group(2)) if m else None,
+            "t_reached": float(m.group(3)) if m else None,
+            "diagnosis": why.group(1) if why else None,
+            "track": tip_track(stem + ".h5").tolist() if p.returncode == 0 else None}
+
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default="build")
-    ap.add_argument("--end", type=float, default=0.02)
+    ap.add_argument("--end", type=float, default=0.06)
+    ap.add_argument("--schemes", nargs="+", default=["wcsph", "isph"])
+    ap.add_argument("--sound-speed", type=float, default=20.0)
     ap.add_argument("--out", default=tempfile.mkdtemp(prefix="mitralsph_substeps_"))
     a = ap.parse_args()
     exe = os.path.join(a.build, "solver", "mitralsph")
     if not os.path.exists(exe):
         sys.exit("needs %s (build first)" % exe)
+    os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(os.path.dirname(__file__), "../../api/examples/default.json")) as f:
         bodies = json.load(f)["bodies"]
     bodies[0]["dx"] = 2.5e-4
-    tracks, walls = {}, {}
-    for mode in ("auto", "off"):
-        scene = {"resolution": {"dx": 1e-3}, "bodies": bodies,
-                 "time": {"end": a.end, "output_interval": a.end / 4},
-                 "method": {"solid_substeps": mode}}
-        sp = os.path.join(a.out, mode + ".json")
-        with open(sp, "w") as f:
-            json.dump(scene, f)
-        res = os.path.join(a.out, mode + ".h5")
-        t0 = time.time()
-        subprocess.run([exe, "run", sp, "-o", res, "--threads", "1"], check=True,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        walls[mode] = time.time() - t0
-        tracks[mode] = tip_track(res)
-        print("%-4s wall %8.1f s" % (mode, walls[mode]), flush=True)
-    A, B = tracks["auto"], tracks["off"]
-    disp = np.hypot(B[:, 1] - B[0, 1], B[:, 2] - B[0, 2]).max()
-    diff = np.hypot(A[:, 1] - B[:, 1], A[:, 2] - B[:, 2]).max()
-    print("speed-up %.1fx; tip displacement up to %.4g m; largest auto-off difference %.3g m "
-          "(%.2f%% of it)" % (walls["off"] / walls["auto"], disp, diff, 100 * diff / disp))
+    rows = []
+    print("| scheme | auto: wall (s) | off: wall (s) | speed-up | tip trajectory, largest "
+          "auto-off difference / largest displacement |")
+    print("|---|---:|---:|---:|---|")
+    for scheme in a.schemes:
+        r = {m: run(exe, bodies, scheme, a.sound_speed, m, a.end, a.out) for m in ("auto", "off")}
+        rows += [r["auto"], r["off"]]
+        name = scheme + (" (c0 = %g m/s)" % a.sound_speed if scheme == "wcsph" else "")
+        if r["auto"]["finished"] and r["off"]["finished"]:
+            A, B = np.array(r["auto"]["track"]), np.array(r["off"]["track"])
+            disp = np.hypot(B[:, 1] - B[0, 1], B[:, 2] - B[0, 2]).max()
+            diff = np.hypot(A[:, 1] - B[:, 1], A[:, 2] - B[:, 2]).max()
+            print("| %s | %.1f | %.1f | %.1fx | %.3f%% (%.3g of %.3g mm) |" % (
+                name, r["auto"]["wall_s"], r["off"]["wall_s"],
+                r["off"]["wall_s"] / r["auto"]["wall_s"], 100 * diff / disp, 1e3 * diff,
+                1e3 * disp), flush=True)
+        else:
+            stopped = [m + " stopped at t = %s s (step %s): %s" % (
+                r[m]["t_reached"], r[m]["steps"], r[m]["diagnosis"])
+                for m in ("auto", "off") if not r[m]["finished"]]
+            print("| %s | %.1f | %.1f | — | %s |" % (
+                name, r["auto"]["wall_s"], r["off"]["wall_s"], "; ".join(stopped)), flush=True)
+    with open(os.path.join(a.out, "solid_substeps.json"), "w") as f:
+        json.dump(rows, f, indent=1)
+    print("results: %s" % os.path.join(a.out, "solid_substeps.json"))
 
 
 if __name__ == "__main__":

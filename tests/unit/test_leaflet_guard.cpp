@@ -9,6 +9,7 @@
 #include "mitralsph/kernels/kernel.hpp"
 #include "mitralsph/neighbors/neighbor_list.hpp"
 #include "mitralsph/operators/fluid_operators.hpp"
+#include "mitralsph/operators/wcsph_operators.hpp"
 #include "mitralsph/particles/particle_set.hpp"
 #include "mitralsph/particles/solid_state.hpp"
 
@@ -129,6 +130,50 @@ TEST(FluidShield, TheFluidSeesTheBodyMovingThroughThePairsAcrossIt) {
   EXPECT_GT(a_plain[s.right].x(), 0);
   EXPECT_NEAR(a_shielded[s.right].x(), 0, 1e-12);
   EXPECT_NEAR(a_shielded[s.left].x(), 0, 1e-12);
+}
+
+TEST(FluidShield, WcsphForcesAcrossTheLeafletConserveMomentumWithTheBodysReaction) {
+  // WCSPH's rates with the shield: a pressure jump across a moving leaflet (100 Pa left, 0
+  // right, the solid at 50 Pa) and a viscous fluid. The pairs through the body push the fluid
+  // from the body (pressure i's own, no slip on the body's velocity); computeShieldReaction
+  // gives that force back to the body, so that all internal forces sum to zero.
+  Scene s = buildScene(Vec2(0.3, 0.1));
+  const auto surfaces = buildMidSurfaces(s.ps, s.solid);
+  FluidShield shield;
+  shieldAcrossSurfaces(s.ps, s.nl, surfaces, 2 * kH, shield);
+  setShieldVelocity(s.ps, s.solid, surfaces, s.ps.v, shield);
+  for (Index i = 0; i < s.ps.n_real; ++i)
+    s.ps.p[i] = s.ps.kind[i] == Kind::elastic ? 50.0 : (s.ps.x[i].x() < 0 ? 100.0 : 0.0);
+  WcsphParams wp;
+  wp.rho0 = kRho;
+  wp.c2 = 100;
+  wp.mu = 1e-3;
+  wp.eta2 = 0.01 * kH * kH;
+  wp.da_min = 0.5 * kDx;
+  std::vector<Real> inv_rho, drho;
+  std::vector<Vec2> acc, reaction;
+  computeInverseDensity(s.ps, inv_rho);
+  computeWcsphRates(s.ps, s.nl, wp, inv_rho, acc, drho, &shield);
+  computeShieldReaction(s.ps, s.nl, wp, s.solid, surfaces, shield, reaction);
+  Vec2 without = Vec2::Zero(), with = Vec2::Zero(), on_body = Vec2::Zero();
+  Real scale = 0;
+  for (Index i = 0; i < s.ps.n_real; ++i) {
+    const Vec2 f = s.ps.m[i] * acc[i];
+    without += f;
+    with += f + s.ps.m[i] * reaction[i];
+    on_body += s.ps.m[i] * reaction[i];
+    scale += f.norm();
+  }
+  std::printf(
+      "[shield] net internal force: %.3g N/m without the reaction, %.3g with (sum of "
+      "|forces| %.3g; reaction on the body %.3g, %.3g)\n",
+      without.norm(), with.norm(), scale, on_body.x(), on_body.y());
+  EXPECT_GT(without.norm(), 1e-3 * scale);  // the shield alone pushes the fluid for free
+  EXPECT_LT(with.norm(), 1e-12 * scale);
+  // The jump's share reaches the body: pushed from the high-pressure side (+x).
+  EXPECT_GT(on_body.x(), 0);
+  for (Index i = 0; i < s.ps.n_real; ++i)
+    if (s.ps.kind[i] != Kind::elastic) EXPECT_EQ(reaction[i], Vec2::Zero());
 }
 
 TEST(FluidShield, TheMidSurfaceGoesOnIntoTheWallBelowTheRoot) {

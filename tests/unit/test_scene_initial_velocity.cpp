@@ -1,5 +1,6 @@
 // fluid.initial_velocity and method.scheme "wcsph": validation with pointer and rule, the
-// Taylor-Green field itself, and checkRunnable's refusal of WCSPH with an elastic body.
+// Taylor-Green field itself, and checkRunnable's rule for WCSPH with an elastic body (an explicit
+// sound speed).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -78,15 +79,19 @@ TEST(SceneWcsph, SchemeAndItsParametersAreReadAndChecked) {
   EXPECT_TRUE(hasProblem(ps, "/method/density_diffusion", "maximum"));
 }
 
-TEST(SceneWcsph, ElasticBodyInFluidIsRefusedAtTheScheme) {
-  // The default scene (the paper's leaflet in the channel) with the WCSPH scheme.
+TEST(SceneWcsph, ElasticBodyInFluidNeedsAnExplicitSoundSpeed) {
+  // The default scene (the paper's leaflet in the channel) with the WCSPH scheme: its default
+  // c0 (10 x the inlet's 0.1 m/s) is refused with a pointer to the field; with one it runs.
   const Scene s = loadScene(json::parse(R"({"method": {"scheme": "wcsph"}})"));
   try {
     checkRunnable(s);
-    FAIL() << "checkRunnable accepted WCSPH with an elastic body in the fluid";
+    FAIL() << "checkRunnable accepted WCSPH with an elastic body and no sound speed";
   } catch (const SceneError& e) {
-    EXPECT_TRUE(hasProblem(e.problems(), "/method/scheme", "not_supported"));
+    EXPECT_TRUE(hasProblem(e.problems(), "/method/sound_speed", "required"));
+    EXPECT_EQ(e.problems().size(), 1u);
   }
+  EXPECT_NO_THROW(checkRunnable(
+      loadScene(json::parse(R"({"method": {"scheme": "wcsph", "sound_speed": 20}})"))));
 }
 
 }  // namespace

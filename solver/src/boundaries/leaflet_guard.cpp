@@ -220,4 +220,16 @@ long countCrossings(const std::vector<signed char>& before, const std::vector<si
   return n;
 }
 
+ThinBodyGuard guardThinBodies(ParticleSet& ps, const SolidState& solid,
+                              const std::vector<Real>& body_spacing,
+                              const std::vector<signed char>& side_before, Real reach,
+                              bool no_penetration, std::vector<signed char>& side_after) {
+  ThinBodyGuard g;
+  const std::vector<MidSurface> after = buildMidSurfaces(ps, solid, body_spacing);
+  if (no_penetration) g.put_back = keepFluidOutOfBodies(ps, solid, after, side_before, ps.v);
+  sideOfSurfaces(ps, after, reach, side_after);
+  g.crossings = countCrossings(side_before, side_after);
+  return g;
+}
+
 }  // namespace mitralsph

@@ -117,11 +117,11 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   if (solid_) {
     // No fluid particle stays inside a thin body or behind it (leaflet_guard.hpp), then the
     // count of those that crossed anyway (zero unless the guard missed one).
-    const std::vector<MidSurface> after = buildMidSurfaces(ps, w.solid, body_spacing_);
-    if (w.scene.method.no_penetration)
-      report.put_back = keepFluidOutOfBodies(ps, w.solid, after, shield_.fluid_side, ps.v);
-    sideOfSurfaces(ps, after, 2 * w.disc.h, side_after_);
-    report.crossings = countCrossings(shield_.fluid_side, side_after_);
+    const ThinBodyGuard g =
+        guardThinBodies(ps, w.solid, body_spacing_, shield_.fluid_side, 2 * w.disc.h,
+                        w.scene.method.no_penetration, side_after_);
+    report.put_back = g.put_back;
+    report.crossings = g.crossings;
   }
 
   // 6. Boundaries after the move: periodic wrap, symmetry reflection, buffer exchange.

@@ -133,8 +133,12 @@ void patchCorrectedStress(const SolidPatch& patch, const std::vector<Mat2>& B,
                           std::vector<Mat2>& sigma_B) {
   const Index n = patch.size();
   sigma_B.resize(n);
-  for (Index a = 0; a < n; ++a)
-    sigma_B[a] = patch.S[a].inPlane() * B[a] / (patch.rho[a] * patch.rho[a]);
+  const bool pressure = !patch.p.empty();
+  for (Index a = 0; a < n; ++a) {
+    Mat2 sigma = patch.S[a].inPlane();
+    if (pressure) sigma -= patch.p[a] * Mat2::Identity();
+    sigma_B[a] = sigma * B[a] / (patch.rho[a] * patch.rho[a]);
+  }
 }
 
 void patchArtificialStress(const SolidPatch& patch, std::vector<Mat2>& R) {

@@ -17,10 +17,12 @@ constexpr Real kSkin = 1.2;
 
 }  // namespace
 
-SolidSubstepper::SolidSubstepper(const World& w) : kernel_(CubicSpline(1)) {
+SolidSubstepper::SolidSubstepper(const World& w, Real bulk_sound_speed)
+    : c2_(bulk_sound_speed * bulk_sound_speed), kernel_(CubicSpline(1)) {
   const Scene& scene = w.scene;
   G_.assign(scene.bodies.size(), 0);
   eps_.assign(scene.bodies.size(), 0);
+  rho0_.assign(scene.bodies.size(), 0);
   Real dx_s = 0, eps_max = 0;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const Body& body = scene.bodies[b];
@@ -29,8 +31,12 @@ SolidSubstepper::SolidSubstepper(const World& w) : kernel_(CubicSpline(1)) {
     eps_[b] = body.material->artificial_stress;
     eps_max = std::max(eps_max, eps_[b]);
     dx_s = std::max(dx_s, bodySpacing(scene, body));
-    // The pressure is the projection's: only the shear wave limits the explicit update.
-    c_max_ = std::max(c_max_, std::sqrt(body.material->shear_modulus / body.material->density));
+    rho0_[b] = body.material->density;
+    // With the projection's pressure only the shear wave limits the explicit update; with
+    // the solid's own bulk response the longitudinal wave, sqrt((K + 4G/3) / rho).
+    const Real G = body.material->shear_modulus, rho = body.material->density;
+    c_max_ = std::max(c_max_,
+                      c2_ > 0 ? std::sqrt((rho * c2_ + 4.0 / 3.0 * G) / rho) : std::sqrt(G / rho));
   }
   h_s_ = kHOverDx * dx_s;
   kernel_ = makeKernel(scene.method.kernel, h_s_);
@@ -42,8 +48,23 @@ SolidSubstepper::SolidSubstepper(const World& w) : kernel_(CubicSpline(1)) {
   as_.h = h_s_;
 }
 
+void SolidSubstepper::solidPressure() {
+  SolidPatch& P = patch_;
+  if (c2_ <= 0) {
+    P.p.clear();
+    return;
+  }
+  P.rho0.resize(P.size());
+  P.p.resize(P.size());
+  for (Index a = 0; a < P.size(); ++a) {
+    P.rho0[a] = rho0_[P.body[a]];
+    P.p[a] = c2_ * (P.rho[a] - P.rho0[a]);
+  }
+}
+
 const std::vector<Vec2>& SolidSubstepper::elasticAcceleration(World& w) {
   gatherSolidPatch(w.ps, w.solid, G_, eps_, patch_);
+  solidPressure();
   // The artificial viscosity here sees the velocity the fluid saw over the last step (its
   // average over the sub-steps), the sub-steps their own.
   for (Index a = 0; a < patch_.size(); ++a) patch_.v[a] = w.ps.v[patch_.global[a]];
@@ -69,6 +90,7 @@ void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector
   // coupling pass restarts the solid from t with the projection's new pressure, and so is the
   // pairs' geometry (a further pass would otherwise start from the last pass's last sub-step).
   gatherSolidPatch(w.ps, w.solid, G_, eps_, patch_);
+  solidPressure();
   SolidPatch& P = patch_;
   const Index n = P.size();
   if (P.offset.size() != static_cast<std::size_t>(n) + 1)  // no list for these particles
@@ -84,6 +106,14 @@ void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector
     patchKernelCorrection(P, B_);
     patchVelocityGradient(P, B_, L_);
     for (Index a = 0; a < n; ++a) P.S[a] = updateStress(P.S[a], L_[a], P.G[a], dts);
+    if (c2_ > 0) {
+      // The solid's own continuity, drho/dt = -rho tr(L), and its equation of state.
+      for (Index a = 0; a < n; ++a) {
+        P.rho[a] -= dts * P.rho[a] * L_[a].trace();
+        P.V[a] = P.m[a] / P.rho[a];
+        P.p[a] = c2_ * (P.rho[a] - P.rho0[a]);
+      }
+    }
     stressDivergence();
     for (Index a = 0; a < n; ++a) {
       if (P.clamped[a]) {
@@ -101,6 +131,7 @@ void SolidSubstepper::advance(World& w, Real dt, int substeps, const std::vector
     ps.x[i] = P.x[a];
     w.solid.S[i] = P.S[a];
     w.solid.v_end[i] = P.v[a];
+    if (c2_ > 0) ps.rho[i] = P.rho[a];
     ps.v[i] = vsum_[a] / substeps;
   }
 }
@@ -123,7 +154,7 @@ std::optional<Diagnosis> SolidSubstepper::check(const World& w) const {
   Diagnosis d;
   d.reason = nan ? "nan" : "velocity_blowup";
   d.limit = nan ? "finite position, velocity and stress of every solid particle"
-                : "solid speed <= the shear wave speed " + std::to_string(c_max_) + " m/s";
+                : "solid speed <= the solid's wave speed " + std::to_string(c_max_) + " m/s";
   d.message = (nan ? std::string("a solid particle's state became NaN")
                    : "solid velocity blew up (" + std::to_string(worst_value) + " m/s)") +
               " at step " + std::to_string(w.step) + ", t = " + std::to_string(w.t) + " s";

@@ -35,7 +35,8 @@ void checkRunnable(const Scene& scene) {
                           "not_supported",
                           "an elastic body in a fluid must be incompressible (poisson_ratio "
                           "0.5, the paper's leaflet: its pressure comes from the fluid's "
-                          "projection); a compressible solid in a fluid is not supported yet"});
+                          "projection in ISPH, the equation of state in WCSPH); a compressible "
+                          "solid in a fluid is not supported yet"});
     if (scene.fluid && body.material &&
         body.material->formulation == Material::Formulation::total_lagrangian)
       problems.push_back({"/bodies/" + std::to_string(b) + "/material/formulation", "not_supported",
@@ -52,15 +53,18 @@ void checkRunnable(const Scene& scene) {
                           "the fluid's projection, so it needs a fluid; in a solid-only scene "
                           "give a compressible material (poisson_ratio < 0.5, e.g. 0.49)"});
   }
-  // WCSPH with an elastic body in the fluid needs the solid's bulk response from the fluid's
-  // artificial sound speed (K = rho c0^2); that coupling is a follow-up.
-  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
-    if (scene.fluid && scene.method.scheme == Method::Scheme::wcsph &&
-        scene.bodies[b].kind == Body::Kind::elastic)
-      problems.push_back({"/method/scheme", "not_supported",
-                          "the wcsph scheme does not run elastic bodies in a fluid yet (body " +
-                              std::to_string(b) +
-                              "); use \"scheme\": \"isph\", or \"kind\": \"wall\""});
+  // WCSPH's default c0 = 10 U_ref takes U_ref from the speeds the scene declares, and past a
+  // leaflet the flow is much faster than its inlet: with the paper's inlet (0.1 m/s, c0 = 1 m/s)
+  // the fluid upstream of the leaflet compressed by 3.6% instead of moving it (no flow past it
+  // at t = 0.06 s, test resolution). So with elastic bodies the scene names its c0.
+  if (scene.fluid && any_elastic && scene.method.scheme == Method::Scheme::wcsph &&
+      scene.method.sound_speed <= 0)
+    problems.push_back(
+        {"/method/sound_speed", "required",
+         "the wcsph scheme with elastic bodies in the fluid needs an explicit sound speed c0 "
+         "(m/s): the default 10 x the scene's declared speeds is too low for the flow past a "
+         "body (the paper's leaflet: the fluid upstream compressed by 3.6% instead of moving "
+         "it); 20-40 m/s ran the paper's case within 1.0-0.5 mm of ISPH's tip at t = 0.06 s"});
   if (!scene.fluid && !any_elastic)
     problems.push_back({"/fluid", "not_supported",
                         "a solid-only scene (\"fluid\": null) needs at least one elastic body"});
@@ -214,7 +218,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
     }
     // Elastic bodies in the fluid are sub-stepped inside the fluid step, unless the scene
     // turns that off: then every step is a solid step with its own projection.
-    if (const SolidSubstepper* sub = S.scheme.solid();
+    if (const SolidSubstepper* sub = S.substepper();
         sub && scene.method.solid_substeps == Method::SolidSubsteps::off && sub->timeStep() < tl.dt)
       tl.dt = sub->timeStep(), tl.binding = "solid_wave_speed";
     if (S.wcsph) {
@@ -230,7 +234,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
     const long n_before = w.ps.n_real;
     StepReport rep = S.solid   ? S.solid->step(w, dt, at_output)
                      : S.wcsph ? S.wcsph->step(w, dt, at_output)
-                               : S.scheme.step(w, dt, at_output);
+                               : S.isph->step(w, dt, at_output);
     particle_steps += n_before;
     std::optional<Diagnosis> diag;
     if (!rep.pressure.converged) {
@@ -246,7 +250,7 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
     } else {
       diag = checkStability(w, tl.dt, lim);
       if (!diag && S.solid) diag = S.solid->checkSolid(w);
-      if (!diag && S.scheme.solid()) diag = S.scheme.solid()->check(w);
+      if (!diag && S.substepper()) diag = S.substepper()->check(w);
       w.leaflet_crossings += rep.crossings;
       w.leaflet_put_back += rep.put_back;
       w.solid_substeps += rep.solid_substeps;

@@ -108,4 +108,17 @@ long keepFluidOutOfBodies(ParticleSet& ps, const SolidState& solid,
 // Fluid particles whose side flipped between two samples of the same particles.
 long countCrossings(const std::vector<signed char>& before, const std::vector<signed char>& after);
 
+// A scheme's step after its move: the mid-surfaces at the new positions (with each body's
+// spacing), the no-penetration guard (when `no_penetration`, from the sides at the step's
+// start `side_before` and the body's velocity ps.v), then the crossings counted within `reach`
+// of the surfaces. `side_after`: scratch.
+struct ThinBodyGuard {
+  long put_back = 0;
+  long crossings = 0;
+};
+ThinBodyGuard guardThinBodies(ParticleSet& ps, const SolidState& solid,
+                              const std::vector<Real>& body_spacing,
+                              const std::vector<signed char>& side_before, Real reach,
+                              bool no_penetration, std::vector<signed char>& side_after);
+
 }  // namespace mitralsph

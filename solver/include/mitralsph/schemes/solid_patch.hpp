@@ -32,6 +32,10 @@ struct SolidPatch {
   // Evolved by the sub-steps.
   std::vector<Vec2> x, v;
   std::vector<Stress4> S;
+  // A solid with its own bulk response (WCSPH: SolidSubstepper's bulk sound speed): the
+  // pressure of each particle, p = c^2 (rho - rho0), with rho evolved by the sub-steps from
+  // the velocity gradient. Empty when the pressure comes from the fluid's projection (ISPH).
+  std::vector<Real> rho0, p;
   // Same-body pairs within the list's cut, local indices; geometry of the current positions.
   std::vector<Index> offset, j;
   std::vector<Vec2> rij, gradW;  // x_i - x_j and grad_i W_ij
@@ -58,7 +62,8 @@ void buildPatchPairs(Real cut, CellList& cells, SolidPatch& patch);
 void refreshPatchPairs(const AnyKernel& kernel, const ArtificialStressParams& as,
                        SolidPatch& patch);
 
-// The operators of solid_operators.hpp over the patch (same equations, same order of sums).
+// The operators of solid_operators.hpp over the patch (same equations, same order of sums);
+// patchCorrectedStress takes the total stress S - p I where the patch carries a pressure.
 void patchKernelCorrection(const SolidPatch& patch, std::vector<Mat2>& B);
 void patchVelocityGradient(const SolidPatch& patch, const std::vector<Mat2>& B,
                            std::vector<Mat2>& L);

@@ -26,8 +26,12 @@ namespace mitralsph {
 class SolidSubstepper {
  public:
   // Reads the elastic bodies' materials; the solid's smoothing length is 1.3 times the
-  // largest elastic body spacing.
-  explicit SolidSubstepper(const World& w);
+  // largest elastic body spacing. `bulk_sound_speed` c > 0 (WCSPH): the solid has its own
+  // bulk response, K = rho0 c^2 (an incompressible solid takes the fluid's artificial sound
+  // speed, as the fluid does), its density evolved in the sub-steps, drho/dt = -rho tr(L),
+  // on its own kernel; the sub-steps then resolve the longitudinal wave
+  // sqrt((K + 4G/3) / rho). 0 (ISPH): the pressure is the projection's, held over the step.
+  explicit SolidSubstepper(const World& w, Real bulk_sound_speed = 0);
 
   // Explicit limit of the deviatoric stress update, 0.25 h_s / max sqrt(G / rho).
   Real timeStep() const { return dt_limit_; }
@@ -45,14 +49,16 @@ class SolidSubstepper {
   // particles).
   void advance(World& w, Real dt, int substeps, const std::vector<Vec2>& held);
 
-  // NaN in the solid, or a solid particle faster than the shear wave: the run stops with a
-  // diagnosis (checkStability covers the fluid).
+  // NaN in the solid, or a solid particle faster than the solid's wave speed: the run stops
+  // with a diagnosis (checkStability covers the fluid).
   std::optional<Diagnosis> check(const World& w) const;
 
  private:
   void stressDivergence();  // accel_ from the patch's stress, B_ and pairs
 
-  std::vector<Real> G_, eps_;  // per scene body
+  Real c2_ = 0;                       // bulk sound speed squared (0: the projection's pressure)
+  void solidPressure();               // patch_.p from patch_.rho (with c2_ > 0)
+  std::vector<Real> G_, eps_, rho0_;  // per scene body
   Real h_s_ = 0, c_max_ = 0, dt_limit_ = 0;
   AnyKernel kernel_;
   ArtificialStressParams as_;

@@ -281,7 +281,7 @@ def error_chart(rows, wrows, others, path):
     ax.set_ylim(0.5, 100)
     ax.set_xlabel("wall time to T/4, 1 thread (s)")
     ax.set_ylabel("tip trajectory error to T/4 (% of largest displacement)")
-    ax.set_title("The paper's case (default scene), against the finest run. %s" % machine_line(),
+    ax.set_title("The paper's case (default scene), against ISPH's finest run. %s" % machine_line(),
                  fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")

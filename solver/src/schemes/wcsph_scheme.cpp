@@ -149,6 +149,16 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
   if (want_forces) {
     const ViscousParams vp{wp_.mu, wp_.eta2, wp_.da_min};
     report.body_forces = fluidForceOnBodies(ps, nl, vp, static_cast<int>(w.scene.bodies.size()));
+    // An elastic body's is the force this step applies to it: its particles' fluid pressure
+    // and viscous terms and the shield's reaction (the pairs' own sum above takes the solid's
+    // pressure, which the fluid does not see, and misses the shield).
+    if (solid_) {
+      for (std::size_t b = 0; b < w.scene.bodies.size(); ++b)
+        if (w.scene.bodies[b].kind == Body::Kind::elastic) report.body_forces[b].setZero();
+      for (Index i = 0; i < n; ++i)
+        if (ps.kind[i] == Kind::elastic)
+          report.body_forces[ps.body[i]] += ps.m[i] * (acc_[i] - wp_.g);
+    }
   }
 
   // 4. Corrector: u_{n+1} = u_n + dt a_{n+1/2}, rho_{n+1} = rho_n + dt drho_{n+1/2},

@@ -72,7 +72,7 @@ void solidRates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams
   drho = 0;
 }
 
-template <bool kShield>
+template <bool kBodies>
 void rates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
            const std::vector<Real>& inv_rho, std::vector<Vec2>& acc, std::vector<Real>& drho,
            const FluidShield* shield) {
@@ -107,7 +107,7 @@ void rates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
       const Real F = nl.F[k];
       const Vec2 rij = nl.rij[k];
       const Real inv_rhoj = irho[j], rhoj = rho[j], Vj = m[j] * inv_rhoj;
-      const bool across = kShield && shield->across[k];
+      const bool across = kBodies && shield->isAcross(k);
       Vec2 du, duc;
       if (kind[j] == Kind::wall) {
         const Real da = morrisFluidDistance(x[i], x[j], ps.wall_normal[j], ps.wall_depth[j]);
@@ -126,7 +126,7 @@ void rates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
       // neither continuity accounted for: at c0 = 10 m/s the fluid's pressure next to the
       // leaflet ranged -23..371 Pa against 0..141 with this (ISPH: 1..135) at t = 0.06 s.
       const Real pj =
-          across || (kShield && kind[j] == Kind::elastic) ? pi : p[j] * inv_rhoj * inv_rhoj;
+          across || (kBodies && kind[j] == Kind::elastic) ? pi : p[j] * inv_rhoj * inv_rhoj;
       a -= (m[j] * (pi + pj) * F) * rij;
       a += (m[j] * visc * F * r2 / (rs * rs * (r2 + eta2))) * du;
       div += Vj * F * duc.dot(rij);
@@ -195,7 +195,7 @@ void computeShieldReaction(const ParticleSet& ps, const NeighborList& nl, const 
 void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
                        const std::vector<Real>& inv_rho, std::vector<Vec2>& acc,
                        std::vector<Real>& drho, const FluidShield* shield) {
-  if (shield && shield->active())
+  if (shield)
     rates<true>(ps, nl, wp, inv_rho, acc, drho, shield);
   else
     rates<false>(ps, nl, wp, inv_rho, acc, drho, nullptr);

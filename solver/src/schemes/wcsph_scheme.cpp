@@ -110,7 +110,9 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
     shieldAcrossSurfaces(ps, w.nl, surfaces_, 2 * w.disc.h, shield_);
     setShieldVelocity(ps, w.solid, surfaces_, ps.v, shield_);
     restDensities(ps, body_density_, wp_.rho0, rest_);
-    shield = shield_.active() ? &shield_ : nullptr;
+    // Given even when no pair reaches through a body: the fluid's rows then still take the
+    // solid as a wall (computeWcsphRates); the reaction has nothing to return.
+    shield = &shield_;
   }
 
   // 1. First force evaluation at (x_n, u_n, rho_n).

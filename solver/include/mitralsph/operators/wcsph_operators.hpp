@@ -59,9 +59,10 @@ void extrapolateBoundaryPressure(ParticleSet& ps, const NeighborList& nl, const 
 // their neighbours and the fluid's viscous traction (fluid neighbours only, as ISPH's
 // computeViscousAcceleration): their rates without the deviatoric stress, which the solid's
 // sub-steps add (SolidSubstepper). Other particles get zero.
-// `shield` (elastic bodies in the fluid, leaflet_guard.hpp): a pair that reaches through a
-// thin body sees the body there instead, its velocity the body's at the surface (continuity,
-// viscosity), its pressure i's own, and no density diffusion.
+// `shield` (given whenever elastic bodies are in the fluid, active or not; leaflet_guard.hpp):
+// a fluid particle sees an elastic neighbour with its own pressure (the solid is a wall to it),
+// and a pair that reaches through a thin body sees the body there instead, its velocity the
+// body's at the surface (continuity, viscosity), its pressure i's own, no density diffusion.
 // inv_rho: computeInverseDensity of the same state (fluid_operators.hpp).
 void computeWcsphRates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
                        const std::vector<Real>& inv_rho, std::vector<Vec2>& acc,

@@ -5,8 +5,9 @@
 // after the first; an approximate one (the SPH Laplacian is not the divergence of the SPH
 // gradient) should shrink the change from one repeat to the next. A factor above 1 is a mode
 // the projection amplifies, once per fluid step in a run: the paper's scene at the test
-// resolution shows 1.09 at the leaflet, 0.96 with the solid held (--hold-solid), which is why
-// a run with many projections per unit time (solid_substeps off, a small CFL) blows up
+// resolution showed 1.09 at the leaflet, 0.97 with the solid held (--hold-solid), which is
+// why a run with many projections per unit time (solid_substeps off, a small CFL) blew up,
+// and 0.96 since an elastic row's continuity counts its own body's pairs only
 // (tests/bench/README.md). Never run by ctest.
 //   mitralsph_projection_check SCENE.json [--steps N] [--repeats K] [--hold-solid]
 #include <cmath>

@@ -81,8 +81,17 @@ void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std
   for (Index i = 0; i < ps.n_real; ++i) {
     Real s = 0;
     if (isContinuum(ps.kind[i])) {
+      const bool solid = ps.kind[i] == Kind::elastic;
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
+        // An elastic row counts its own body's pairs alone. With the fluid's pairs too, the
+        // interface's relative motion was a source in the rows of both sides, and through a
+        // body whose lattice is finer than the fluid's kernel the projection then amplified
+        // a mode (a squeeze across the leaflet's thickness, the fluid behind it following):
+        // applied again to its own output on the paper's scene at the leaflet test's
+        // resolution its change grew 1.099x per repeat, now it shrinks 0.96x
+        // (Projection.RepeatedItShrinksWhatItChangesInTheFluid).
+        if (solid && (ps.kind[j] != Kind::elastic || ps.body[j] != ps.body[i])) continue;
         // Across a thin body j stands for the body: no flow through it.
         Vec2 uj = shield && shield->isAcross(k) ? shield->v[i] : u[j];
         if (ps.kind[j] == Kind::wall && ps.kind[i] == Kind::fluid &&

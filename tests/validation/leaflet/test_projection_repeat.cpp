@@ -2,9 +2,10 @@
 // held): an exact projection would change nothing, the SPH one (its Laplacian is not the
 // divergence of its gradient) changes a little, and that change must shrink from one repeat
 // to the next, or the mode it grows in is amplified once per fluid step of a run. Checked on
-// the paper's channel without the leaflet and with the leaflet's velocity held (a moving wall
-// to the projection). With the leaflet's own correction the change grows 1.09x per repeat
-// (printed, not asserted: issue 3's small-step instability, tests/bench/projection_check.cpp).
+// the paper's channel without the leaflet, with the leaflet's velocity held (a moving wall
+// to the projection) and with the leaflet corrected too, as a run does. The last grew 1.09x
+// per repeat while an elastic row's continuity counted the fluid's pairs as well
+// (computeDensityRate; tests/bench/projection_check.cpp).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -54,7 +55,7 @@ double growthPerRepeat(bool leaflet, bool hold_solid) {
 TEST(Projection, RepeatedItShrinksWhatItChangesInTheFluid) {
   EXPECT_LT(growthPerRepeat(false, false), 1.0);
   EXPECT_LT(growthPerRepeat(true, true), 1.0);
-  growthPerRepeat(true, false);  // measured for the record (see the header)
+  EXPECT_LT(growthPerRepeat(true, false), 1.0);
 }
 
 }  // namespace

@@ -39,6 +39,8 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
 
 // Continuity with the intermediate velocity (paper Eq. 19):
 // (D rho*/Dt)_a = rho_a sum_b (m_b / rho_b) (u*_a - u*_b) . grad W_ab.
+// An elastic particle's sum runs over its own body's particles only: its rate is the body's
+// own compression; the flow through its faces is the fluid's rows' (fluid_operators.cpp).
 void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std::vector<Vec2>& u,
                         std::vector<Real>& drho, const FluidShield* shield = nullptr);
 

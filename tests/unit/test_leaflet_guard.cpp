@@ -3,6 +3,7 @@
 // support, so fluid on one side has neighbours on the other.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mitralsph/boundaries/leaflet_guard.hpp"
@@ -130,6 +131,46 @@ TEST(FluidShield, TheFluidSeesTheBodyMovingThroughThePairsAcrossIt) {
   EXPECT_GT(a_plain[s.right].x(), 0);
   EXPECT_NEAR(a_shielded[s.right].x(), 0, 1e-12);
   EXPECT_NEAR(a_shielded[s.left].x(), 0, 1e-12);
+}
+
+TEST(FluidShield, APressureBumpBesideTheLeafletPushesItsNeighboursNotItself) {
+  // The fluid beside the leaflet has a one-sided support (the pairs through the body are
+  // shielded), so sum_b V_b grad W_ab != 0 there. With the particle's own pressure as the
+  // difference form's reference, a bump of pressure at it would push it (towards its
+  // neighbours: the mode that grew behind the leaflet at small steps); with the neighbours'
+  // Shepard mean as the reference it pushes only the neighbours, away from it.
+  Scene s = buildScene(Vec2::Zero());
+  const auto surfaces = buildMidSurfaces(s.ps, s.solid);
+  FluidShield shield;
+  shieldAcrossSurfaces(s.ps, s.nl, surfaces, 2 * kH, shield);
+  const Real bump = 1000;
+  for (Index i = 0; i < s.ps.n_real; ++i) s.ps.p[i] = i == s.right ? bump : 0.0;
+  std::vector<Vec2> a;
+  computePressureAcceleration(s.ps, s.nl, Method::PressureGradient::difference, a, &shield);
+  // What the particle's own pressure would have given it: P_a sum_b V_b grad W_ab / rho_a.
+  Vec2 self = Vec2::Zero();
+  Index beyond = -1;  // the fluid neighbour one column further from the leaflet, same row
+  for (Index k = s.nl.begin(s.right); k < s.nl.end(s.right); ++k) {
+    const Index j = s.nl.j[k];
+    if (shield.isAcross(k)) continue;
+    self += (bump * s.ps.m[j] / s.ps.rho[j] * s.nl.F[k] / s.ps.rho[s.right]) * s.nl.rij[k];
+    if (s.ps.kind[j] == Kind::fluid && std::abs(s.ps.x[j].y() - s.ps.x[s.right].y()) < 1e-9)
+      beyond = j;
+  }
+  ASSERT_GE(beyond, 0);
+  std::printf(
+      "[shield] pressure bump of %g Pa beside the leaflet: own-pressure reference "
+      "%.4g m/s^2, Shepard-mean reference %.3g m/s^2 on it; its neighbour %.4g m/s^2\n",
+      bump, self.norm(), a[s.right].norm(), a[beyond].x());
+  EXPECT_GT(self.norm(), 10.0);  // one-sided: the own pressure's reference would push it
+  EXPECT_LT(a[s.right].norm(), 1e-9 * self.norm());
+  EXPECT_GT(a[beyond].x(), 0);  // pushed away from the bump
+  // A uniform pressure still exerts no force on any continuum particle.
+  for (Index i = 0; i < s.ps.n_real; ++i) s.ps.p[i] = 250;
+  computePressureAcceleration(s.ps, s.nl, Method::PressureGradient::difference, a, &shield);
+  Real largest = 0;
+  for (Index i = 0; i < s.ps.n_real; ++i) largest = std::max(largest, a[i].norm());
+  EXPECT_LT(largest, 1e-9);
 }
 
 TEST(FluidShield, WcsphForcesAcrossTheLeafletConserveMomentumWithTheBodysReaction) {

@@ -113,6 +113,41 @@ void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std
   }
 }
 
+namespace {
+
+// The difference form's reference pressure for row i. With P_ref = P_i the form is exact for
+// a constant pressure, but where i's support is one-sided (the shield drops the pairs through
+// a thin body; a body's own lattice is thin) sum_b V_b grad W_ib != 0, and i's own pressure
+// acts on it, P_i sum_b V_b grad W_ib / rho_i: a half-cell fluid particle behind the leaflet
+// compressed against its neighbour was pulled towards it by its own high pressure. That mode
+// grew ~0.5% per fluid step (`solid_substeps` off stopped at t = 7.2 ms; CFL 0.02 over T/4
+// at t = 0.114 s). Beside a body the reference is the Shepard mean of i's neighbours'
+// pressures (still exact for a constant pressure; a bump at i pushes only its neighbours).
+// Not in a row that also sees a wall: at the leaflet's root (5 across) the corner's fluid was
+// thrown out of it with the mean (density -10% at t = 0.036 s), with or without the wall's
+// pressures in the mean. The cost, at the leaflet test's resolution: its mid-channel flow
+// rate runs up to 7.1% of the peak inflow (5.6% with P_i), all of it the fluid rows' share.
+Real referencePressure(const ParticleSet& ps, const NeighborList& nl, Index i,
+                       const FluidShield* shield) {
+  bool beside_body = ps.kind[i] == Kind::elastic;
+  Real sum_pw = 0, sum_w = 0;
+  for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+    const Index j = nl.j[k];
+    if (ps.kind[j] == Kind::wall) return ps.p[i];
+    if (ps.kind[j] == Kind::elastic) beside_body = true;
+    if (shield && shield->isAcross(k)) {
+      beside_body = true;
+      continue;
+    }
+    const Real vw = ps.m[j] / ps.rho[j] * nl.W[k];
+    sum_pw += vw * ps.p[j];
+    sum_w += vw;
+  }
+  return beside_body && sum_w > 0 ? sum_pw / sum_w : ps.p[i];
+}
+
+}  // namespace
+
 void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
                                  Method::PressureGradient form, std::vector<Vec2>& acc,
                                  const FluidShield* shield) {
@@ -122,10 +157,11 @@ void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 a = Vec2::Zero();
     if (isContinuum(ps.kind[i]) && difference) {
+      const Real p_ref = referencePressure(ps, nl, i, shield);
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];
-        if (shield && shield->isAcross(k)) continue;  // P_j taken as P_i: no term
-        a -= (ps.m[j] / ps.rho[j] * (ps.p[j] - ps.p[i]) * nl.F[k] / ps.rho[i]) * nl.rij[k];
+        if (shield && shield->isAcross(k)) continue;  // P_j taken as P_ref: no term
+        a -= (ps.m[j] / ps.rho[j] * (ps.p[j] - p_ref) * nl.F[k] / ps.rho[i]) * nl.rij[k];
       }
     } else if (isContinuum(ps.kind[i])) {
       const Real pi = ps.p[i] / (ps.rho[i] * ps.rho[i]);

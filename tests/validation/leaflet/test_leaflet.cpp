@@ -131,11 +131,13 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   // mid_channel probe) should be the inflow's: the fluid and the leaflet are incompressible,
   // so what enters leaves. Against the peak inflow rate (0.1 m/s over the half channel). The
   // aim is the 0.7% of the channel without the leaflet (OpenChannel); this solver is not
-  // there, and the bound guards what it holds: 5.6% at t = 0.10-0.12 s, the error growing in
-  // time (measured 2026-12-21; 5.55% before the elastic rows' own continuity).
-  // A strip average of the particles' velocity at the section agrees with the probe to 0.3%
-  // of the peak: the velocity field carries it. Without shifting it was 3.4% at most, without
-  // XSPH 5.7%, without both 4.8%. While the pressure equation's source mean was removed over
+  // there, and the bound guards what it holds: 7.1% at t = 0.10-0.12 s, the error growing in
+  // time (measured 2026-12-21; 5.6% with a particle's own pressure as the difference form's
+  // reference beside the leaflet, which let small steps grow a mode behind it; 5.55% before
+  // the elastic rows' own continuity). With the own-pressure reference: a strip average of the
+  // particles' velocity at the section agreed with the probe to 0.3% of the peak (the
+  // velocity field carries it); without shifting it was 3.4% at most, without XSPH 5.7%,
+  // without both 4.8%. While the pressure equation's source mean was removed over
   // the fluid's rows alone it was 10.8% at t = 0.1 s (and 69% over the default period).
   const auto tq = readResultSeries(out, "probes/mid_channel/time");
   const auto q = readResultSeries(out, "probes/mid_channel/flow_rate");

@@ -46,7 +46,8 @@ void computeDensityRate(const ParticleSet& ps, const NeighborList& nl, const std
 
 // Pressure acceleration -grad(P)/rho: the paper's symmetric form (Eqs. 11, 24),
 // -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad W_ab, or the difference form
-// -sum_b (m_b/rho_b) (P_b - P_a) grad W_ab / rho_a.
+// -sum_b (m_b/rho_b) (P_b - P_ref) grad W_ab / rho_a, P_ref = P_a away from bodies and the
+// neighbours' Shepard mean pressure beside one (fluid_operators.cpp: referencePressure).
 void computePressureAcceleration(const ParticleSet& ps, const NeighborList& nl,
                                  Method::PressureGradient form, std::vector<Vec2>& acc,
                                  const FluidShield* shield = nullptr);

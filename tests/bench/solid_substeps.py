@@ -10,9 +10,11 @@ Prints, per scheme, the speed-up and the largest tip-trajectory difference relat
 tip's largest displacement (issue 3 asks for 1%), or where a run stopped and why; writes
 DIR/solid_substeps.json. The scene is the paper's at the leaflet test's resolution (fluid 1 mm,
 leaflet 0.25 mm); "off" takes a step every ~2.5e-6 s (WCSPH at c0 = 20 m/s: about 80 s to
-t = 0.06 s on one core). ISPH's "off" stops after ~2,990 steps (t = 7.2 ms): a mode in the
-fluid's first column behind the leaflet (the README's "Why small steps failed"); before the
-elastic rows' own continuity it stopped at step ~275 (tests/bench/README.md).
+t = 0.06 s on one core). ISPH's "off" stops after ~7,760 steps (t = 18.7 ms): a bending wave
+along the leaflet at the fluid kernel's scale (the README's "Why small steps failed"); before
+the Shepard-mean reference beside bodies it stopped at step ~2,990 (t = 7.2 ms, a mode in the
+fluid's first column behind the leaflet), before the elastic rows' own continuity at step ~275
+(tests/bench/README.md).
 """
 import argparse
 import json

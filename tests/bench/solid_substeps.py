@@ -4,7 +4,7 @@ method.solid_substeps "auto" (the solid sub-stepped inside each fluid step) and 
 step a solid step), for each scheme, wall time and tip trajectory side by side.
 
   /usr/bin/python3 tests/bench/solid_substeps.py [--build build] [--end 0.06]
-      [--schemes wcsph isph] [--sound-speed 20] [--out DIR]
+      [--schemes wcsph isph] [--sound-speed 20] [--cfl-ladder 0.2 0.05 0.02] [--out DIR]
 
 Prints, per scheme, the speed-up and the largest tip-trajectory difference relative to the
 tip's largest displacement (issue 3 asks for 1%), or where a run stopped and why; writes
@@ -15,6 +15,11 @@ along the leaflet at the fluid kernel's scale (the README's "Why small steps fai
 the Shepard-mean reference beside bodies it stopped at step ~2,990 (t = 7.2 ms, a mode in the
 fluid's first column behind the leaflet), before the elastic rows' own continuity at step ~275
 (tests/bench/README.md).
+
+--cfl-ladder (ISPH, "auto"): the same scene at each CFL number, fewer solid sub-steps per
+fluid step as the fluid step shrinks, and each run's largest tip-trajectory difference from
+the smallest CFL's: how much the answer depends on the sub-cycling's ratio where "off" itself
+cannot run (with the fluid's own time error in it too).
 """
 import argparse
 import json
@@ -31,16 +36,19 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from paper_case import tip_track  # noqa: E402
 
 SUMMARY = re.compile(r"(\d+) particles, (\d+) steps, t = ([0-9.eE+-]+) s")
+SUBSTEPS = re.compile(r"(\d+) solid sub-steps")
 REASON = re.compile(r'"message": "([^"]*)"')
 
 
-def run(exe, bodies, scheme, c0, mode, end, out):
+def run(exe, bodies, scheme, c0, mode, end, out, cfl=None):
     method = {"scheme": scheme, "solid_substeps": mode}
     if scheme == "wcsph":
         method["sound_speed"] = c0
     scene = {"resolution": {"dx": 1e-3}, "bodies": bodies, "method": method,
              "time": {"end": end, "output_interval": end / 6}}
-    stem = os.path.join(out, "%s_%s" % (scheme, mode))
+    if cfl is not None:
+        scene["time"]["cfl"] = cfl
+    stem = os.path.join(out, "%s_%s" % (scheme, mode) + ("_cfl%g" % cfl if cfl else ""))
     with open(stem + ".json", "w") as f:
         json.dump(scene, f)
     t0 = time.time()
@@ -48,8 +56,9 @@ def run(exe, bodies, scheme, c0, mode, end, out):
                        capture_output=True, text=True)
     wall = time.time() - t0
     text = p.stdout + p.stderr
-    m, why = SUMMARY.search(text), REASON.search(text)
+    m, why, sub = SUMMARY.search(text), REASON.search(text), SUBSTEPS.search(text)
     return {"scheme": scheme, "mode": mode, "sound_speed": c0 if scheme == "wcsph" else None,
+            "cfl": cfl, "solid_substeps": int(sub.group(1)) if sub else None,
             "finished": p.returncode == 0, "wall_s": wall,
             "steps": int(m.group(2)) if m else None,
             "t_reached": float(m.group(3)) if m else None,
@@ -63,6 +72,8 @@ def main():
     ap.add_argument("--end", type=float, default=0.06)
     ap.add_argument("--schemes", nargs="+", default=["wcsph", "isph"])
     ap.add_argument("--sound-speed", type=float, default=20.0)
+    ap.add_argument("--cfl-ladder", type=float, nargs="*", default=[],
+                    help="ISPH auto at these CFL numbers instead of auto against off")
     ap.add_argument("--out", default=tempfile.mkdtemp(prefix="mitralsph_substeps_"))
     a = ap.parse_args()
     exe = os.path.join(a.build, "solver", "mitralsph")
@@ -72,6 +83,8 @@ def main():
     with open(os.path.join(os.path.dirname(__file__), "../../api/examples/default.json")) as f:
         bodies = json.load(f)["bodies"]
     bodies[0]["dx"] = 2.5e-4
+    if a.cfl_ladder:
+        return cfl_ladder(exe, bodies, sorted(a.cfl_ladder, reverse=True), a.end, a.out)
     rows = []
     print("| scheme | auto: wall (s) | off: wall (s) | speed-up | tip trajectory, largest "
           "auto-off difference / largest displacement |")
@@ -97,6 +110,30 @@ def main():
     with open(os.path.join(a.out, "solid_substeps.json"), "w") as f:
         json.dump(rows, f, indent=1)
     print("results: %s" % os.path.join(a.out, "solid_substeps.json"))
+
+
+def cfl_ladder(exe, bodies, cfls, end, out):
+    rows = [run(exe, bodies, "isph", 0, "auto", end, out, cfl) for cfl in cfls]
+    ref = rows[-1]
+    print("| CFL | fluid steps | solid sub-steps per fluid step | wall (s) | tip trajectory, "
+          "largest difference from CFL %g's / its largest displacement |" % cfls[-1])
+    print("|---:|---:|---:|---:|---|")
+    for r in rows:
+        if not r["finished"] or not ref["finished"]:
+            what = "stopped at t = %s s (step %s): %s" % (r["t_reached"], r["steps"],
+                                                         r["diagnosis"])
+        else:
+            A, B = np.array(r["track"]), np.array(ref["track"])
+            disp = np.hypot(B[:, 1] - B[0, 1], B[:, 2] - B[0, 2]).max()
+            diff = np.hypot(A[:, 1] - B[:, 1], A[:, 2] - B[:, 2]).max()
+            r["difference"] = float(diff / disp)
+            what = "%.2f%% (%.3g of %.3g mm)" % (100 * diff / disp, 1e3 * diff, 1e3 * disp)
+        per = r["solid_substeps"] / r["steps"] if r["steps"] and r["solid_substeps"] else 0
+        print("| %g | %s | %.0f | %.1f | %s |" % (r["cfl"], r["steps"], per, r["wall_s"], what),
+              flush=True)
+    with open(os.path.join(out, "solid_substeps_cfl.json"), "w") as f:
+        json.dump(rows, f, indent=1)
+    print("results: %s" % os.path.join(out, "solid_substeps_cfl.json"))
 
 
 if __name__ == "__main__":

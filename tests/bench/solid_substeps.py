@@ -40,6 +40,14 @@ SUBSTEPS = re.compile(r"(\d+) solid sub-steps")
 REASON = re.compile(r'"message": "([^"]*)"')
 
 
+def track_difference(track, ref):
+    """(largest distance between the two tip trajectories, the reference's largest
+    displacement), both in m; tracks are (t, x, y) rows at the same outputs."""
+    A, B = np.array(track), np.array(ref)
+    disp = np.hypot(B[:, 1] - B[0, 1], B[:, 2] - B[0, 2]).max()
+    return np.hypot(A[:, 1] - B[:, 1], A[:, 2] - B[:, 2]).max(), disp
+
+
 def run(exe, bodies, scheme, c0, mode, end, out, cfl=None):
     method = {"scheme": scheme, "solid_substeps": mode}
     if scheme == "wcsph":
@@ -94,9 +102,7 @@ def main():
         rows += [r["auto"], r["off"]]
         name = scheme + (" (c0 = %g m/s)" % a.sound_speed if scheme == "wcsph" else "")
         if r["auto"]["finished"] and r["off"]["finished"]:
-            A, B = np.array(r["auto"]["track"]), np.array(r["off"]["track"])
-            disp = np.hypot(B[:, 1] - B[0, 1], B[:, 2] - B[0, 2]).max()
-            diff = np.hypot(A[:, 1] - B[:, 1], A[:, 2] - B[:, 2]).max()
+            diff, disp = track_difference(r["auto"]["track"], r["off"]["track"])
             print("| %s | %.1f | %.1f | %.1fx | %.3f%% (%.3g of %.3g mm) |" % (
                 name, r["auto"]["wall_s"], r["off"]["wall_s"],
                 r["off"]["wall_s"] / r["auto"]["wall_s"], 100 * diff / disp, 1e3 * diff,
@@ -123,9 +129,7 @@ def cfl_ladder(exe, bodies, cfls, end, out):
             what = "stopped at t = %s s (step %s): %s" % (r["t_reached"], r["steps"],
                                                          r["diagnosis"])
         else:
-            A, B = np.array(r["track"]), np.array(ref["track"])
-            disp = np.hypot(B[:, 1] - B[0, 1], B[:, 2] - B[0, 2]).max()
-            diff = np.hypot(A[:, 1] - B[:, 1], A[:, 2] - B[:, 2]).max()
+            diff, disp = track_difference(r["track"], ref["track"])
             r["difference"] = float(diff / disp)
             what = "%.2f%% (%.3g of %.3g mm)" % (100 * diff / disp, 1e3 * diff, 1e3 * disp)
         per = r["solid_substeps"] / r["steps"] if r["steps"] and r["solid_substeps"] else 0

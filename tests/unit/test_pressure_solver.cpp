@@ -208,6 +208,79 @@ TEST_P(PressureManufactured, WarmStartAndReusedFactorisationGiveTheSameAnswer) {
   }
 }
 
+// The density error's mean over the fluid (its bias) enters the source with the share
+// PressureInput::bias_kept: 0 drops it (a fluid-only channel, whose volume its balanced open
+// sides keep), a share s keeps s of it (with elastic bodies, where that is what holds the
+// fluid's volume). Manufactured: the density errors (through density_offset, with rho = rho0
+// so that the matrix is the test's) are g + delta with g = rho0 dt^2 L(P), so that a row reads
+// L(P) exactly when delta = (1 - s) mean(g) / s; the solver must give P back, and for s = 0
+// with any uniform delta.
+TEST(PressureDensityBias, KeepsTheShareOfTheMeanItIsGiven) {
+  const int n = 24;
+  Box b = makeBox(n, 1e-3, Method::Kernel::cubic_spline);
+  const Real side = n * b.dx;
+  std::vector<Real> P(b.ps.n_real);
+  for (Index a = 0; a < b.ps.n_real; ++a) P[a] = manufactured(b.ps.x[a], side);
+  const std::vector<Real> L = eq13Laplacian(b, P);
+  // The band of fixed pressure is an outlet's buffer, not fluid: the mean is the interior's
+  // (over all rows a symmetric operator's L sums to zero).
+  std::vector<Real> dirichlet(b.ps.n_real, std::numeric_limits<Real>::quiet_NaN());
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      if (std::min({i, j, n - 1 - i, n - 1 - j}) < 3) {
+        dirichlet[j * n + i] = P[j * n + i];
+        b.ps.kind[j * n + i] = Kind::outlet_buffer;
+      }
+  std::vector<Real> g(L.size());
+  Real g_mean = 0;
+  int interior = 0;
+  for (std::size_t a = 0; a < L.size(); ++a) {
+    g[a] = kRho0 * kDt * kDt * L[a];
+    if (b.ps.kind[a] == Kind::fluid) g_mean += g[a], ++interior;
+  }
+  g_mean /= interior;
+  std::printf("mean density error the manufactured P needs: %.3e kg/m^3\n", g_mean);
+  Real g_max = 0;
+  for (Real v : g) g_max = std::max(g_max, std::abs(v));
+  ASSERT_GT(std::abs(g_mean), 1e-2 * g_max) << "the test needs a source with a mean";
+  const std::vector<Real> drho(b.ps.n_real, 0);
+  CellList cells;
+  NeighborList nl;
+  buildNeighborList(b.ps.x, b.ps.n_real, b.ps.size(), b.kernel, cells, nl);
+  PressureSolver solver;
+  Real pmax = 0;
+  for (Real v : P) pmax = std::max(pmax, std::abs(v));
+  const auto solve = [&](Real share, Real delta) {
+    std::vector<Real> offset(g);
+    for (Real& o : offset) o += delta;
+    PressureInput in = inputFor(b, drho, dirichlet);
+    in.bias_kept = share;
+    in.density_offset = &offset;
+    EXPECT_TRUE(solver.solve(b.ps, nl, in, false).converged);
+    return std::vector<Real>(b.ps.p.begin(), b.ps.p.begin() + b.ps.n_real);
+  };
+  const auto maxDiff = [](const std::vector<Real>& x, const std::vector<Real>& y) {
+    Real d = 0;
+    for (std::size_t a = 0; a < x.size(); ++a) d = std::max(d, std::abs(x[a] - y[a]));
+    return d;
+  };
+  for (const Real share : {1.0, 0.25, 0.05}) {
+    const Real delta = (1 - share) * g_mean / share;
+    const Real err = maxDiff(solve(share, delta), P);
+    std::printf(
+        "bias kept %.2f (uniform error %+.3e kg/m^3): max |P - P_exact| = %.2e of max |P|\n", share,
+        delta, err / pmax);
+    EXPECT_LT(err, 1e-6 * pmax) << "share " << share;
+  }
+  // Dropped: a 1% density error everywhere changes nothing (kept whole it would be corrected).
+  const Real dropped = maxDiff(solve(0, 0.01 * kRho0), solve(0, 0));
+  const Real kept = maxDiff(solve(1, 0.01 * kRho0), solve(1, 0));
+  std::printf("a uniform 1%% density error moves P by %.2e Pa dropped, %.2e Pa kept whole\n",
+              dropped, kept);
+  EXPECT_LT(dropped, 1e-6 * pmax);
+  EXPECT_GT(kept, pmax);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     KernelsAndPreconditioners, PressureManufactured,
     ::testing::Combine(::testing::Values(Method::Kernel::cubic_spline, Method::Kernel::wendland_c2),

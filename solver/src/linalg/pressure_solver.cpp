@@ -37,7 +37,9 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   // biases the summation density slightly low everywhere, and correcting that bias every step
   // squeezes the whole column against a rigid inlet, which then rings (the channel's
   // mid-section velocity swung by 5-10% around the inflow). The fluid's volume is set by the
-  // particles the boundaries let in and out; the projection keeps only the local errors.
+  // particles the boundaries let in and out; the projection keeps only the local errors. Where
+  // nothing balances what the boundaries let in and out, the scheme keeps a share of the mean
+  // (PressureInput::bias_kept, IsphScheme::pressureInput says when).
   // The density error of particle i: its reference (rest density plus the discretisation's
   // error at t = 0, PressureInput::density_offset) less its summation density.
   const auto error = [&](Index i, Real rest) {
@@ -47,7 +49,7 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
   long n_fluid = 0;
   for (Index i = 0; i < n; ++i)
     if (ps.kind[i] == Kind::fluid) bias += error(i, in.rho0), ++n_fluid;
-  bias = n_fluid > 0 && in.remove_density_bias ? bias / n_fluid : 0;
+  bias = n_fluid > 0 ? (1 - in.bias_kept) * bias / n_fluid : 0;
 
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (Index i = 0; i < n; ++i) {

@@ -31,15 +31,8 @@ void computeContinuumDensity(const ParticleSet& ps, const NeighborList& nl, Real
 void initialDensityOffsets(const ParticleSet& ps, const std::vector<Real>& rest,
                            std::vector<Real>& offset) {
   offset.assign(ps.n_real, 0);
-  double fluid_mean = 0;
-  long n_fluid = 0;
   for (Index i = 0; i < ps.n_real; ++i)
-    if (ps.kind[i] == Kind::fluid) fluid_mean += ps.rho[i] - rest[i], ++n_fluid;
-  if (n_fluid > 0) fluid_mean /= n_fluid;
-  for (Index i = 0; i < ps.n_real; ++i) {
-    if (ps.kind[i] == Kind::elastic) offset[i] = ps.rho[i] - rest[i];
-    if (ps.kind[i] == Kind::fluid) offset[i] = ps.rho[i] - rest[i] - fluid_mean;
-  }
+    if (ps.kind[i] == Kind::elastic || ps.kind[i] == Kind::fluid) offset[i] = ps.rho[i] - rest[i];
 }
 
 }  // namespace mitralsph

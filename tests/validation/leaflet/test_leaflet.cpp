@@ -131,8 +131,10 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   // mid_channel probe) should be the inflow's: the fluid and the leaflet are incompressible,
   // so what enters leaves. Against the peak inflow rate (0.1 m/s over the half channel). The
   // aim is the 0.7% of the channel without the leaflet (OpenChannel); this solver is not
-  // there, and the bound guards what it holds: 7.1% at t = 0.10-0.12 s, the error growing in
-  // time (measured 2026-12-21; 5.6% with a particle's own pressure as the difference form's
+  // there, and the bound guards what it holds: 2.45% at t = 0.03 s, 0.4-1.6% after it
+  // (measured 2026-12-21, with the density error's mean kept in the source: isph_scheme.cpp).
+  // Before that the fluid's volume drifted and the error grew in time: 7.1% at t = 0.10-0.12 s
+  // (5.6% with a particle's own pressure as the difference form's
   // reference beside the leaflet, which let small steps grow a mode behind it; 5.55% before
   // the elastic rows' own continuity). With the own-pressure reference: a strip average of the
   // particles' velocity at the section agreed with the probe to 0.3% of the peak (the
@@ -155,7 +157,7 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
         t, q->values[k], inflow, 100 * err);
     worst_rate = std::max(worst_rate, std::abs(err));
   }
-  EXPECT_LT(worst_rate, 0.075);
+  EXPECT_LT(worst_rate, 0.035);
 }
 
 // The leaflet moves with the flow it is in from the first step. It nearly closes the channel

@@ -31,9 +31,13 @@ struct PressureInput {
   Real rho0 = 1000;
   Real dt = 0;
   Real eta2 = 0;
-  Vec2 g = Vec2::Zero();            // body force at this step
-  Real relaxation = 1;              // weight of the density error (rho0 - rho)
-  bool remove_density_bias = true;  // drop the density error's mean over the fluid
+  Vec2 g = Vec2::Zero();  // body force at this step
+  Real relaxation = 1;    // weight of the density error (rho0 - rho)
+  // The share of the density error's mean over the fluid (its bias) kept in the source:
+  // 0 drops it (the fluid's volume is then what the boundaries let in and out), 1 corrects it
+  // whole as the rest (the paper's source; IsphScheme's with elastic bodies and open sides,
+  // which are not balanced there), a share between relaxes the mean over 1 / share steps.
+  Real bias_kept = 0;
   bool remove_source_mean = false;  // drop the whole source's mean over the fluid (open sides)
   const std::vector<Real>* drho = nullptr;       // Eq. 19 rate, per particle
   const std::vector<Real>* dirichlet = nullptr;  // per real particle; NaN where not fixed

@@ -20,8 +20,10 @@ void computeContinuumDensity(const ParticleSet& ps, const NeighborList& nl, Real
                              const std::vector<Real>& rest, std::vector<Real>& rho);
 
 // The summation density's error at t = 0 per real particle (SolidState::density_offset):
-// rho - rest for elastic particles, and for fluid particles rho - rest less its mean over the
-// fluid (the lattice's own bias, which the pressure equation removes). Others: 0.
+// rho - rest for elastic and fluid particles, its mean over the fluid included (the pressure
+// equation keeps that mean with open sides, IsphScheme::pressureInput: less it, the lattice's
+// own bias at t = 0 was corrected as a compression and the leaflet ran at 2.2x the flow at
+// t = 1 ms, 2026-12-21). Others: 0.
 void initialDensityOffsets(const ParticleSet& ps, const std::vector<Real>& rest,
                            std::vector<Real>& offset);
 

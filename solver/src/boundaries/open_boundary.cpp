@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -145,16 +146,50 @@ void OpenBoundary::exchange(ParticleSet& ps, Real dt, std::vector<char>& remove,
   // one spacing behind it. Rows flowing out only drain: their particles leave through the far
   // edge, and refilling a row that drained empty would drop particles onto the converted
   // fluid that sits between rows.
+  // Converted fluid sits anywhere across its row, so a new particle on the row's centre line
+  // could begin beside one near the edge of the next row, 0.6 spacings from it: the default
+  // scene stopped at t = 1.07 s as such a pair entered through the inlet (+10% density) when
+  // its inflow resumed (2026-12-21). A new particle takes the first place, from one spacing
+  // behind the deepest on the centre line outwards, that keeps kGap spacings from the strip's
+  // other particles (the best of them if none does): the rows move together, so a place that
+  // is blocked now stays blocked.
+  constexpr Real kGap = 0.8;
   deepest_.assign(rows_, 0.5 * lattice_.dn);  // an empty row fills from the side's line
+  near_.clear();
   for (Index i = 0; i < ps.n_real; ++i) {
     if (ps.kind[i] != kind_ || remove[i]) continue;
-    const int r = rowOf(frame_.eta(ps.x[i]));
-    deepest_[r] = std::min(deepest_[r], frame_.xi(ps.x[i]));
+    const Real xi = frame_.xi(ps.x[i]), eta = frame_.eta(ps.x[i]);
+    const int r = rowOf(eta);
+    deepest_[r] = std::min(deepest_[r], xi);
+    near_.push_back({xi, eta});
   }
+  // The nearest other particle's distance from (xi, eta), in spacings (a square lattice).
+  const auto clearance = [&](Real xi, Real eta) {
+    Real d2 = std::numeric_limits<Real>::infinity();
+    for (const auto& q : near_)
+      d2 = std::min(d2, ((q[0] - xi) * (q[0] - xi) + (q[1] - eta) * (q[1] - eta)) /
+                            (lattice_.dn * lattice_.dt));
+    return std::sqrt(d2);
+  };
+  constexpr Real kBack[] = {1.0, 1.15, 1.3}, kAcross[] = {0, 0.2, -0.2, 0.35, -0.35};
   for (int r = 0; r < rows_; ++r) {
     if (row_speed_[r] <= 0) continue;  // outflow through this side: the strip only drains
-    for (Real xi = deepest_[r] - lattice_.dn; xi >= -d; xi -= lattice_.dn)
-      spawned.push_back({frame_.point(xi, (r + 0.5) * lattice_.dt), row_speed_[r] * frame_.n});
+    const Real centre = (r + 0.5) * lattice_.dt;
+    for (Real front = deepest_[r]; front - lattice_.dn >= -d;) {
+      Real best_xi = front - lattice_.dn, best_eta = centre, best = -1;
+      for (Real back : kBack) {
+        for (Real across : kAcross) {
+          const Real xi = front - back * lattice_.dn, eta = centre + across * lattice_.dt;
+          if (xi < -d) continue;
+          if (const Real c = clearance(xi, eta); c > best) best = c, best_xi = xi, best_eta = eta;
+          if (best >= kGap) break;
+        }
+        if (best >= kGap) break;
+      }
+      near_.push_back({best_xi, best_eta});
+      spawned.push_back({frame_.point(best_xi, best_eta), row_speed_[r] * frame_.n});
+      front = best_xi;
+    }
   }
   (void)dt;
 }

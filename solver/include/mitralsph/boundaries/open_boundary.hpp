@@ -12,6 +12,7 @@
 //   particle one spacing behind it (so converted fluid, wherever it sits, is accounted for).
 // Pressure: an inlet's buffer extrapolates pressure from the fluid (like a wall); an
 // outlet's buffer carries the prescribed pressure (a Dirichlet condition in the PPE).
+#include <array>
 #include <vector>
 
 #include "mitralsph/boundaries/side_frame.hpp"
@@ -75,10 +76,11 @@ class OpenBoundary {
   Kind kind_;
   bool wall_at_start_ = false, wall_at_end_ = false;
   int rows_ = 0;
-  std::vector<Real> row_speed_;   // each row's normal speed at the latest prepare()
-  std::vector<Real> prev_speed_;  // and at the prepare() before it
-  std::vector<Real> sum_, cnt_;   // scratch for the outlet's extrapolation
-  std::vector<Real> deepest_;     // scratch: each row's deepest buffer particle
+  std::vector<Real> row_speed_;            // each row's normal speed at the latest prepare()
+  std::vector<Real> prev_speed_;           // and at the prepare() before it
+  std::vector<Real> sum_, cnt_;            // scratch for the outlet's extrapolation
+  std::vector<Real> deepest_;              // scratch: each row's deepest buffer particle
+  std::vector<std::array<Real, 2>> near_;  // scratch: the strip's particles (xi, eta)
 };
 
 // Prepares every open side at time t, then shifts the outlets' zero-gradient speeds by one

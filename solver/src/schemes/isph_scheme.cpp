@@ -245,9 +245,9 @@ PressureInput IsphScheme::pressureInput(World& w, Real dt, const Vec2& g, Real r
   // dropped nothing held the fluid's volume: over the default scene's period it drifted
   // (the mean density -1%, then +1.7% in the second period) and the mid-channel flow rate
   // ran 8.7% of the peak inflow off the inflow. The mean is kept whole, as in the paper's
-  // source: the mean density stays within 0.01% and the flow rate within 2.2% (rms 0.9%);
-  // a fifth of it kept, 0.04% and 2.8%; at the test resolution a twentieth 3.5%, a fifth
-  // 2.4%, whole 2.1% (measured 2026-12-21).
+  // source: the mean density stays within 0.01% and the flow rate within 1.8% (rms 0.8%); a
+  // fifth of it kept, 0.04% and 2.8%; at the test resolution to 0.12 s a twentieth 3.5%, whole
+  // 2.45% (measured 2026-12-21).
   if (solid_ && !w.open.empty()) in.bias_kept = 1;
   if (solid_) in.rest_density = &rest_, in.density_offset = &w.solid.density_offset;
   in.shield = shield_.active() ? &shield_ : nullptr;

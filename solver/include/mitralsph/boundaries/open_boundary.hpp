@@ -9,7 +9,8 @@
 //   fluid that crossed into the strip becomes buffer; buffer that crossed into the domain
 //   becomes fluid (keeping its id); buffer that left the strip's far edge is removed;
 //   and a row whose deepest particle is a spacing or more inside the far edge gets a new
-//   particle one spacing behind it (so converted fluid, wherever it sits, is accounted for).
+//   particle one spacing behind it (so converted fluid, wherever it sits, is accounted for),
+//   moved aside or a little back where that place is within 0.8 spacings of another.
 // Pressure: an inlet's buffer extrapolates pressure from the fluid (like a wall); an
 // outlet's buffer carries the prescribed pressure (a Dirichlet condition in the PPE).
 #include <array>

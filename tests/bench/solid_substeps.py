@@ -7,9 +7,10 @@ step a solid step), for each scheme, wall time and tip trajectory side by side.
       [--schemes wcsph isph] [--sound-speed 20] [--cfl-ladder 0.2 0.05 0.02] [--out DIR]
 
 Prints, per scheme, the speed-up and the largest tip-trajectory difference relative to the
-tip's largest displacement (issue 3 asks for 1%), or where a run stopped and why; writes
+tip's largest displacement (issue 3 asks for 1%), or where a run stopped and why, and each
+run's largest bending wave (the leaflet's x displacement off a smooth fit along it, rms); writes
 DIR/solid_substeps.json. The scene is the paper's at the leaflet test's resolution (fluid 1 mm,
-leaflet 0.25 mm); "off" takes a step every ~2.5e-6 s (WCSPH at c0 = 20 m/s: about 80 s to
+leaflet 0.25 mm); "off" takes a step every ~2.5e-6 s (WCSPH at c0 = 20 m/s: 80-95 s to
 t = 0.06 s on one core). ISPH's "off" stops after ~7,760 steps (t = 18.7 ms): a bending wave
 along the leaflet at the fluid kernel's scale (the README's "Why small steps failed"); before
 the Shepard-mean reference beside bodies it stopped at step ~2,990 (t = 7.2 ms, a mode in the
@@ -30,6 +31,7 @@ import sys
 import tempfile
 import time
 
+import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -48,12 +50,37 @@ def track_difference(track, ref):
     return np.hypot(A[:, 1] - B[:, 1], A[:, 2] - B[:, 2]).max(), disp
 
 
+def bending_wave(path):
+    """The leaflet's short bending wave (the third mode, tests/bench/README.md): per output,
+    the elastic particles' x displacement from t = 0 off a degree-5 polynomial fit along the
+    leaflet (y), rms over them. Returns (largest rms in m, its time), or None without outputs."""
+    with h5py.File(path, "r") as f:
+        s = f["snapshots"]
+        n = int(s.attrs["frames_complete"])
+        el = json.loads(f.attrs["kinds"])["elastic"]
+        g0 = s["%06d" % 0]
+        k0 = g0["kind"][()] == el
+        start = dict(zip(g0["id"][()][k0], g0["position"][()][k0]))
+        worst = None
+        for i in range(n):
+            g = s["%06d" % i]
+            k = g["kind"][()] == el
+            x0 = np.array([start[j] for j in g["id"][()][k]])
+            dx = g["position"][()][k][:, 0] - x0[:, 0]
+            y0 = x0[:, 1]
+            off = dx - np.polyval(np.polyfit(y0, dx, 5), y0)
+            rms = float(np.sqrt((off ** 2).mean()))
+            if worst is None or rms > worst[0]:
+                worst = (rms, float(g.attrs["time"]))
+        return worst
+
+
 def run(exe, bodies, scheme, c0, mode, end, out, cfl=None):
     method = {"scheme": scheme, "solid_substeps": mode}
     if scheme == "wcsph":
         method["sound_speed"] = c0
     scene = {"resolution": {"dx": 1e-3}, "bodies": bodies, "method": method,
-             "time": {"end": end, "output_interval": end / 6}}
+             "time": {"end": end, "output_interval": end / 60}}
     if cfl is not None:
         scene["time"]["cfl"] = cfl
     stem = os.path.join(out, "%s_%s" % (scheme, mode) + ("_cfl%g" % cfl if cfl else ""))
@@ -71,7 +98,8 @@ def run(exe, bodies, scheme, c0, mode, end, out, cfl=None):
             "steps": int(m.group(2)) if m else None,
             "t_reached": float(m.group(3)) if m else None,
             "diagnosis": why.group(1) if why else None,
-            "track": tip_track(stem + ".h5").tolist() if p.returncode == 0 else None}
+            "track": tip_track(stem + ".h5").tolist() if p.returncode == 0 else None,
+            "bending_wave": bending_wave(stem + ".h5") if os.path.exists(stem + ".h5") else None}
 
 
 def main():
@@ -95,35 +123,47 @@ def main():
         return cfl_ladder(exe, bodies, sorted(a.cfl_ladder, reverse=True), a.end, a.out)
     rows = []
     print("| scheme | auto: wall (s) | off: wall (s) | speed-up | tip trajectory, largest "
-          "auto-off difference / largest displacement |")
-    print("|---|---:|---:|---:|---|")
+          "auto-off difference / largest displacement | bending wave, auto / off |")
+    print("|---|---:|---:|---:|---|---|")
     for scheme in a.schemes:
         r = {m: run(exe, bodies, scheme, a.sound_speed, m, a.end, a.out) for m in ("auto", "off")}
         rows += [r["auto"], r["off"]]
         name = scheme + (" (c0 = %g m/s)" % a.sound_speed if scheme == "wcsph" else "")
         if r["auto"]["finished"] and r["off"]["finished"]:
             diff, disp = track_difference(r["auto"]["track"], r["off"]["track"])
-            print("| %s | %.1f | %.1f | %.1fx | %.3f%% (%.3g of %.3g mm) |" % (
+            print("| %s | %.1f | %.1f | %.1fx | %.3f%% (%.3g of %.3g mm) | %s |" % (
                 name, r["auto"]["wall_s"], r["off"]["wall_s"],
                 r["off"]["wall_s"] / r["auto"]["wall_s"], 100 * diff / disp, 1e3 * diff,
-                1e3 * disp), flush=True)
+                1e3 * disp, waves(r)), flush=True)
         else:
             stopped = [m + " stopped at t = %s s (step %s): %s" % (
                 r[m]["t_reached"], r[m]["steps"], r[m]["diagnosis"])
                 for m in ("auto", "off") if not r[m]["finished"]]
-            print("| %s | %.1f | %.1f | — | %s |" % (
-                name, r["auto"]["wall_s"], r["off"]["wall_s"], "; ".join(stopped)), flush=True)
+            print("| %s | %.1f | %.1f | — | %s | %s |" % (
+                name, r["auto"]["wall_s"], r["off"]["wall_s"], "; ".join(stopped), waves(r)),
+                flush=True)
     with open(os.path.join(a.out, "solid_substeps.json"), "w") as f:
         json.dump(rows, f, indent=1)
     print("results: %s" % os.path.join(a.out, "solid_substeps.json"))
+
+
+def wave_text(row):
+    """The largest bending wave of a run as text: rms in um and when."""
+    w = row["bending_wave"]
+    return "—" if w is None else "%.2g um (t = %.4g s)" % (1e6 * w[0], w[1])
+
+
+def waves(r):
+    return " / ".join(wave_text(r[m]) for m in ("auto", "off"))
 
 
 def cfl_ladder(exe, bodies, cfls, end, out):
     rows = [run(exe, bodies, "isph", 0, "auto", end, out, cfl) for cfl in cfls]
     ref = rows[-1]
     print("| CFL | fluid steps | solid sub-steps per fluid step | wall (s) | tip trajectory, "
-          "largest difference from CFL %g's / its largest displacement |" % cfls[-1])
-    print("|---:|---:|---:|---:|---|")
+          "largest difference from CFL %g's / its largest displacement | bending wave |"
+          % cfls[-1])
+    print("|---:|---:|---:|---:|---|---|")
     for r in rows:
         if not r["finished"] or not ref["finished"]:
             what = "stopped at t = %s s (step %s): %s" % (r["t_reached"], r["steps"],
@@ -133,8 +173,8 @@ def cfl_ladder(exe, bodies, cfls, end, out):
             r["difference"] = float(diff / disp)
             what = "%.2f%% (%.3g of %.3g mm)" % (100 * diff / disp, 1e3 * diff, 1e3 * disp)
         per = r["solid_substeps"] / r["steps"] if r["steps"] and r["solid_substeps"] else 0
-        print("| %g | %s | %.0f | %.1f | %s |" % (r["cfl"], r["steps"], per, r["wall_s"], what),
-              flush=True)
+        print("| %g | %s | %.0f | %.1f | %s | %s |" % (r["cfl"], r["steps"], per, r["wall_s"],
+                                                   what, wave_text(r)), flush=True)
     with open(os.path.join(out, "solid_substeps_cfl.json"), "w") as f:
         json.dump(rows, f, indent=1)
     print("results: %s" % os.path.join(out, "solid_substeps_cfl.json"))

@@ -45,20 +45,25 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 
 
-def tip_track(path):
-    """(t, x, y) of the elastic particle farthest from the clamp at t = 0 (highest y)."""
+def elastic_frames(path):
+    """(t, ids, positions) of the elastic particles in each complete output, in order."""
     with h5py.File(path, "r") as f:
         s = f["snapshots"]
-        n = int(s.attrs["frames_complete"])
         el = json.loads(f.attrs["kinds"])["elastic"]
-        g0 = s["%06d" % 0]
-        k = g0["kind"][()] == el
-        tip = g0["id"][()][k][np.argmax(g0["position"][()][k][:, 1])]
-        rows = []
-        for i in range(n):
+        for i in range(int(s.attrs["frames_complete"])):
             g = s["%06d" % i]
-            rows.append((g.attrs["time"], *g["position"][()][g["id"][()] == tip][0]))
-        return np.array(rows)
+            k = g["kind"][()] == el
+            yield g.attrs["time"], g["id"][()][k], g["position"][()][k]
+
+
+def tip_track(path):
+    """(t, x, y) of the elastic particle farthest from the clamp at t = 0 (highest y)."""
+    rows, tip = [], None
+    for t, ids, x in elastic_frames(path):
+        if tip is None:
+            tip = ids[np.argmax(x[:, 1])]
+        rows.append((t, *x[ids == tip][0]))
+    return np.array(rows)
 
 
 def run(exe, scene, out, threads):

@@ -31,11 +31,10 @@ import sys
 import tempfile
 import time
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from paper_case import tip_track  # noqa: E402
+from paper_case import elastic_frames, tip_track  # noqa: E402
 
 SUMMARY = re.compile(r"(\d+) particles, (\d+) steps, t = ([0-9.eE+-]+) s")
 SUBSTEPS = re.compile(r"(\d+) solid sub-steps")
@@ -54,25 +53,16 @@ def bending_wave(path):
     """The leaflet's short bending wave (the third mode, tests/bench/README.md): per output,
     the elastic particles' x displacement from t = 0 off a degree-5 polynomial fit along the
     leaflet (y), rms over them. Returns (largest rms in m, its time), or None without outputs."""
-    with h5py.File(path, "r") as f:
-        s = f["snapshots"]
-        n = int(s.attrs["frames_complete"])
-        el = json.loads(f.attrs["kinds"])["elastic"]
-        g0 = s["%06d" % 0]
-        k0 = g0["kind"][()] == el
-        start = dict(zip(g0["id"][()][k0], g0["position"][()][k0]))
-        worst = None
-        for i in range(n):
-            g = s["%06d" % i]
-            k = g["kind"][()] == el
-            x0 = np.array([start[j] for j in g["id"][()][k]])
-            dx = g["position"][()][k][:, 0] - x0[:, 0]
-            y0 = x0[:, 1]
-            off = dx - np.polyval(np.polyfit(y0, dx, 5), y0)
-            rms = float(np.sqrt((off ** 2).mean()))
-            if worst is None or rms > worst[0]:
-                worst = (rms, float(g.attrs["time"]))
-        return worst
+    start, worst = None, None
+    for t, ids, x in elastic_frames(path):
+        if start is None:
+            start = dict(zip(ids, x))
+        x0 = np.array([start[j] for j in ids])
+        dx, y0 = x[:, 0] - x0[:, 0], x0[:, 1]
+        rms = float(np.sqrt(((dx - np.polyval(np.polyfit(y0, dx, 5), y0)) ** 2).mean()))
+        if worst is None or rms > worst[0]:
+            worst = (rms, float(t))
+    return worst
 
 
 def run(exe, bodies, scheme, c0, mode, end, out, cfl=None):

@@ -8,6 +8,7 @@
 #include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/core/grow.hpp"
 #include "mitralsph/operators/fluid_operators.hpp"
+#include "mitralsph/operators/pair_weights.hpp"
 
 namespace mitralsph {
 
@@ -74,8 +75,8 @@ void PressureSolver::assemble(const ParticleSet& ps, const NeighborList& nl,
         if (in.shield && in.shield->isAcross(k)) continue;
         const Index j = nl.j[k];
         const Real r2 = nl.rij[k].squaredNorm();
-        const Real rs = ps.rho[i] + ps.rho[j];
-        const double kij = -8 * ps.m[j] * nl.F[k] * r2 / (rs * rs * (r2 + in.eta2));
+        const double kij =
+            -2 * secondDerivativeWeight(ps.m[j], ps.rho[i], ps.rho[j], nl.F[k], r2, in.eta2);
         val[0] += kij;
         col[len] = ps.owner[j];
         val[len++] = -kij;

@@ -1,6 +1,7 @@
 #include "mitralsph/operators/body_force.hpp"
 
 #include "mitralsph/boundaries/morris_wall.hpp"
+#include "mitralsph/operators/pair_weights.hpp"
 
 namespace mitralsph {
 
@@ -22,8 +23,9 @@ std::vector<Vec2> fluidForceOnBodies(const ParticleSet& ps, const NeighborList& 
         const Real da = morrisFluidDistance(ps.x[i], ps.x[j], ps.wall_normal[j], ps.wall_depth[j]);
         du = morrisVelocityDifference(ps.v[i], ps.wall_velocity[j], da, ps.wall_depth[j], da_min);
       }
-      const Real r2 = nl.rij[k].squaredNorm(), rs = ps.rho[i] + ps.rho[j];
-      const Vec2 av = (8 * ps.m[j] * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * du;
+      const Real r2 = nl.rij[k].squaredNorm();
+      const Vec2 av =
+          (2 * mu * secondDerivativeWeight(ps.m[j], ps.rho[i], ps.rho[j], nl.F[k], r2, eta2)) * du;
       force[b] -= ps.m[i] * (ap + av);
     }
   }

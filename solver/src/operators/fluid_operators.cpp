@@ -2,6 +2,7 @@
 
 #include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/boundaries/morris_wall.hpp"
+#include "mitralsph/operators/pair_weights.hpp"
 
 namespace mitralsph {
 
@@ -46,8 +47,8 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
         const Index j = nl.j[k];
         if (!isFluidPhase(ps.kind[j]) || (shield && shield->isAcross(k))) continue;
         const Real r2 = nl.rij[k].squaredNorm();
-        const Real rs = rhoi + ps.rho[j];
-        a += (4 * ps.m[j] * 2 * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * (ui - ps.v[j]);
+        a += (2 * mu * secondDerivativeWeight(ps.m[j], rhoi, ps.rho[j], nl.F[k], r2, eta2)) *
+             (ui - ps.v[j]);
       }
     } else if (ps.kind[i] == Kind::fluid) {
       const Vec2 ui = ps.v[i];
@@ -65,9 +66,7 @@ void computeViscousAcceleration(const ParticleSet& ps, const NeighborList& nl,
           du = ui - ps.v[j];
         }
         const Real r2 = nl.rij[k].squaredNorm();
-        const Real rs = rhoi + ps.rho[j];
-        // r_ab . grad W_ab = F_ab |r_ab|^2
-        a += (4 * ps.m[j] * 2 * mu * nl.F[k] * r2 / (rs * rs * (r2 + eta2))) * du;
+        a += (2 * mu * secondDerivativeWeight(ps.m[j], rhoi, ps.rho[j], nl.F[k], r2, eta2)) * du;
       }
     }
     acc[i] = a;

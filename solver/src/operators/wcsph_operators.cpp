@@ -5,6 +5,7 @@
 #include "mitralsph/boundaries/leaflet_guard.hpp"
 #include "mitralsph/boundaries/morris_wall.hpp"
 #include "mitralsph/operators/fluid_operators.hpp"
+#include "mitralsph/operators/pair_weights.hpp"
 
 namespace mitralsph {
 
@@ -52,7 +53,7 @@ namespace {
 void solidRates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
                 const std::vector<Real>& inv_rho, const FluidShield* shield, Index i, Vec2& acc,
                 Real& drho) {
-  const Real visc = 8 * wp.mu, eta2 = wp.eta2;
+  const Real visc = 2 * wp.mu, eta2 = wp.eta2;  // mu_a + mu_b
   const Vec2 ui = ps.v[i];
   const Real rhoi = ps.rho[i];
   Vec2 a = Vec2::Zero();
@@ -62,11 +63,11 @@ void solidRates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams
     const Real F = nl.F[k];
     const Vec2 rij = nl.rij[k];
     const Real inv_rhoj = inv_rho[j];
-    const Real r2 = rij.squaredNorm(), rs = rhoi + ps.rho[j];
+    const Real r2 = rij.squaredNorm();
     // The fluid's pressure on both sides of the pair (the solid a wall to it, as for the
     // fluid's rows below): the solid's own pressure acts inside the body only.
     a -= (ps.m[j] * 2 * ps.p[j] * inv_rhoj * inv_rhoj * F) * rij;
-    a += (ps.m[j] * visc * F * r2 / (rs * rs * (r2 + eta2))) * (ui - ps.v[j]);
+    a += (visc * secondDerivativeWeight(ps.m[j], rhoi, ps.rho[j], F, r2, eta2)) * (ui - ps.v[j]);
   }
   acc = a + wp.g;
   drho = 0;
@@ -78,7 +79,7 @@ void rates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
            const FluidShield* shield) {
   acc.resize(ps.n_real);
   drho.resize(ps.n_real);
-  const Real visc = 8 * wp.mu, eta2 = wp.eta2, da_min = wp.da_min, dhc = wp.delta_hc0;
+  const Real visc = 2 * wp.mu, eta2 = wp.eta2, da_min = wp.da_min, dhc = wp.delta_hc0;
   const Kind* kind = ps.kind.data();
   const Vec2* x = ps.x.data();
   const Vec2* v = ps.v.data();
@@ -119,7 +120,7 @@ void rates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
         du = duc = ui - v[j];
         if (isFluidPhase(kind[j])) diff += (rhoi - rhoj) * F * Vj;
       }
-      const Real r2 = rij.squaredNorm(), rs = rhoi + rhoj;
+      const Real r2 = rij.squaredNorm();
       // Across a thin body, and from the body's own particles, the pressure is i's: the
       // solid is a wall to the fluid (its own pressure, from its own kernel's continuity,
       // acts inside it). With the solid's pressure here the pair exchanged energy that
@@ -128,7 +129,7 @@ void rates(const ParticleSet& ps, const NeighborList& nl, const WcsphParams& wp,
       const Real pj =
           across || (kBodies && kind[j] == Kind::elastic) ? pi : p[j] * inv_rhoj * inv_rhoj;
       a -= (m[j] * (pi + pj) * F) * rij;
-      a += (m[j] * visc * F * r2 / (rs * rs * (r2 + eta2))) * du;
+      a += (visc * secondDerivativeWeight(m[j], rhoi, rhoj, F, r2, eta2)) * du;
       div += Vj * F * duc.dot(rij);
     }
     acc[i] = a + wp.g;
@@ -143,7 +144,7 @@ void computeShieldReaction(const ParticleSet& ps, const NeighborList& nl, const 
                            const FluidShield& shield, std::vector<Vec2>& accel) {
   accel.assign(ps.n_real, Vec2::Zero());
   if (!shield.active()) return;
-  const Real visc = 8 * wp.mu, eta2 = wp.eta2;
+  const Real visc = 2 * wp.mu, eta2 = wp.eta2;
   // The force of the fluid's across pairs on the body, gathered at the surface points.
   std::vector<std::vector<Vec2>> force(surfaces.size());
   std::vector<std::vector<Real>> mass(surfaces.size());
@@ -162,9 +163,9 @@ void computeShieldReaction(const ParticleSet& ps, const NeighborList& nl, const 
       if (!shield.across[k] || ps.kind[j] == Kind::wall) continue;  // a wall takes its own
       const Real F = nl.F[k];
       const Vec2 rij = nl.rij[k];
-      const Real r2 = rij.squaredNorm(), rs = ps.rho[i] + ps.rho[j];
+      const Real r2 = rij.squaredNorm();
       f -= (ps.m[j] * 2 * pi * F) * rij;
-      f += (ps.m[j] * visc * F * r2 / (rs * rs * (r2 + eta2))) * du;
+      f += (visc * secondDerivativeWeight(ps.m[j], ps.rho[i], ps.rho[j], F, r2, eta2)) * du;
     }
     f *= ps.m[i];
     const int seg = shield.segment[i];

@@ -197,5 +197,47 @@ TEST(Leaflet, MovesWithTheFlowFromTheStart) {
   EXPECT_GT(worst, 0.5) << "the leaflet does not move with the flow at all";
 }
 
+// A leaflet 16x as dense as the fluid (a parameter study's far end; the same geometry and
+// stiffness) at CFL 0.05 to 0.06 s: it opens, more slowly than Table I's, with no fluid
+// particle crossing it. While the pressure equation weighed a fluid-body pair by the mean of
+// the two densities, (rho_a + rho_b)^2 / 4 (the paper's Eq. 13), and not as the projection's
+// gradient then corrects it, V_b / rho_a (pair_weights.hpp), this run blew up at t = 0.014 s
+// (step 30), and the 8x one at t = 0.058 s (measured 2026-12-24). At CFL 0.2 both still stop
+// (t = 0.033 / 0.057 s: the fluid beside the leaflet's downstream face compressed by 10%;
+// tests/bench/README.md, coupling_stability.py).
+TEST(Leaflet, ADenseLeafletOpensWithoutCrossings) {
+  nlohmann::json s = leafletScene(0.06, 0.01);
+  s["bodies"][0]["material"]["density"] = 16 * s["bodies"][0]["material"]["density"].get<double>();
+  s["time"]["cfl"] = 0.05;
+  const Scene scene = loadScene(s);
+  const FileRun run(scene, "leaflet_dense");
+  const RunSummary& sum = run.summary;
+  ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished)
+      << (sum.diagnosis ? sum.diagnosis->toJson().dump(2) : std::string("no diagnosis"));
+  EXPECT_EQ(run.sim->leafletCrossings(), 0);
+  // The tip's x at each output (the elastic particle highest at t = 0).
+  std::int64_t tip = -1;
+  double x0 = 0, x = 0;
+  for (const FrameInfo& f : run.frames.frames) {
+    const FrameArrays fa = readFrame(run.out, f.index, {"position", "kind", "id"});
+    double top = -1;
+    for (std::size_t i = 0; i < fa.kind.size(); ++i) {
+      if (static_cast<Kind>(fa.kind[i]) != Kind::elastic) continue;
+      if (tip < 0 ? fa.position[2 * i + 1] > top : fa.id[i] == tip)
+        top = fa.position[2 * i + 1], x = fa.position[2 * i];
+      if (tip < 0 && top == fa.position[2 * i + 1]) x0 = x;
+    }
+    if (tip < 0)
+      for (std::size_t i = 0; i < fa.kind.size(); ++i)
+        if (static_cast<Kind>(fa.kind[i]) == Kind::elastic && fa.position[2 * i] == x0 &&
+            fa.position[2 * i + 1] == top)
+          tip = fa.id[i];
+    std::printf("[dense leaflet] t = %.3f s  tip %.4f mm downstream of where it started\n", f.time,
+                1e3 * (x - x0));
+  }
+  ASSERT_GE(tip, 0);
+  EXPECT_GT(x - x0, 5e-4) << "the dense leaflet did not open";
+}
+
 }  // namespace
 }  // namespace mitralsph::validation

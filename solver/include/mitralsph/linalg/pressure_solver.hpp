@@ -1,8 +1,9 @@
 #pragma once
 // The pressure Poisson equation of the projection (paper Eq. 22), discretised with the
-// Laplacian of Eq. 13 (Cummins & Rudman 1999) and solved as one sparse linear system:
+// Laplacian of Eq. 13 (Cummins & Rudman 1999; its density mean rho_a rho_b, pair_weights.hpp)
+// and solved as one sparse linear system:
 //   fluid a:   sum_b k_ab (P_a - P_b) = -(rho0 - rho*_a) / (rho0 dt^2),
-//              k_ab = -8 m_b (r_ab . grad W_ab) / ((rho_a + rho_b)^2 (r_ab^2 + eta^2)) > 0;
+//              k_ab = -2 m_b (r_ab . grad W_ab) / (rho_a rho_b (r_ab^2 + eta^2)) > 0;
 //   wall and inlet-buffer w (pressure extrapolated from the fluid, Adami et al. 2012):
 //              sum_f W_wf (P_w - P_f) = sum_f rho_f (g - a_w) . (x_w - x_f) W_wf;
 //   outlet-buffer o (Dirichlet): P_o = p_out.

@@ -25,8 +25,9 @@ void computeInverseDensity(const ParticleSet& ps, std::vector<Real>& inv_rho);
 void computeDensity(const ParticleSet& ps, const NeighborList& nl, Real W0, Real rho0,
                     std::vector<Real>& rho);
 
-// Divergence of the viscous stress over rho, Morris et al. 1997 (paper Eq. 14):
-// T_a = sum_b 4 m_b (mu_a + mu_b) (r_ab . grad W_ab) / ((rho_a + rho_b)^2 (r_ab^2 + eta^2))
+// Divergence of the viscous stress over rho, Morris et al. 1997 (paper Eq. 14, with Morris's
+// rho_a rho_b for its (rho_a + rho_b)^2 / 4: pair_weights.hpp):
+// T_a = sum_b m_b (mu_a + mu_b) (r_ab . grad W_ab) / (rho_a rho_b (r_ab^2 + eta^2))
 //       (u_a - u_b), with wall neighbours seen through their extrapolated velocity (Eq. 28).
 struct ViscousParams {
   Real mu = 0;      // dynamic viscosity

@@ -98,6 +98,8 @@ def main():
     ap.add_argument("--end", type=float, default=0.06)
     ap.add_argument("--schemes", nargs="+", default=["wcsph", "isph"])
     ap.add_argument("--sound-speed", type=float, default=20.0)
+    ap.add_argument("--shear-modulus", type=float, default=None,
+                    help="the leaflet's G in Pa (default: the scene's, Table I's 1.2 MPa)")
     ap.add_argument("--cfl-ladder", type=float, nargs="*", default=[],
                     help="ISPH auto at these CFL numbers instead of auto against off")
     ap.add_argument("--out", default=tempfile.mkdtemp(prefix="mitralsph_substeps_"))
@@ -109,6 +111,8 @@ def main():
     with open(os.path.join(os.path.dirname(__file__), "../../api/examples/default.json")) as f:
         bodies = json.load(f)["bodies"]
     bodies[0]["dx"] = 2.5e-4
+    if a.shear_modulus is not None:
+        bodies[0]["material"]["shear_modulus"] = a.shear_modulus
     if a.cfl_ladder:
         return cfl_ladder(exe, bodies, sorted(a.cfl_ladder, reverse=True), a.end, a.out)
     rows = []

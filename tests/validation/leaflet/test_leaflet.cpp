@@ -215,27 +215,13 @@ TEST(Leaflet, ADenseLeafletOpensWithoutCrossings) {
   ASSERT_EQ(sum.outcome, RunSummary::Outcome::finished)
       << (sum.diagnosis ? sum.diagnosis->toJson().dump(2) : std::string("no diagnosis"));
   EXPECT_EQ(run.sim->leafletCrossings(), 0);
-  // The tip's x at each output (the elastic particle highest at t = 0).
-  std::int64_t tip = -1;
-  double x0 = 0, x = 0;
-  for (const FrameInfo& f : run.frames.frames) {
-    const FrameArrays fa = readFrame(run.out, f.index, {"position", "kind", "id"});
-    double top = -1;
-    for (std::size_t i = 0; i < fa.kind.size(); ++i) {
-      if (static_cast<Kind>(fa.kind[i]) != Kind::elastic) continue;
-      if (tip < 0 ? fa.position[2 * i + 1] > top : fa.id[i] == tip)
-        top = fa.position[2 * i + 1], x = fa.position[2 * i];
-      if (tip < 0 && top == fa.position[2 * i + 1]) x0 = x;
-    }
-    if (tip < 0)
-      for (std::size_t i = 0; i < fa.kind.size(); ++i)
-        if (static_cast<Kind>(fa.kind[i]) == Kind::elastic && fa.position[2 * i] == x0 &&
-            fa.position[2 * i + 1] == top)
-          tip = fa.id[i];
-    std::printf("[dense leaflet] t = %.3f s  tip %.4f mm downstream of where it started\n", f.time,
-                1e3 * (x - x0));
-  }
-  ASSERT_GE(tip, 0);
+  // The tip's x at each output (/bodies/leaflet/tip: the particle farthest from the clamp).
+  const auto tip = readResultSeries(run.out, "bodies/leaflet/tip");
+  ASSERT_TRUE(tip && tip->rows() >= 2);
+  const double x0 = tip->values[0], x = tip->values[2 * (tip->rows() - 1)];
+  for (std::size_t r = 0; r < tip->rows(); ++r)
+    std::printf("[dense leaflet] output %zu: tip %.4f mm downstream of where it started\n", r,
+                1e3 * (tip->values[2 * r] - x0));
   EXPECT_GT(x - x0, 5e-4) << "the dense leaflet did not open";
 }
 

@@ -14,7 +14,8 @@
 //   P_b by V_b / rho_a too. With the mean, a fluid row beside a body 16x as dense weighed the
 //   body's pressures 0.22x of what the correction then applied (and the body's row the
 //   fluid's 4.5x too little): the projection overshot there, and the paper's leaflet at 16x
-//   its density failed its pressure solve within 15 fluid steps (tests/bench/README.md).
+//   its density blew up at t = 0.014 s at CFL 0.05 (Leaflet.ADenseLeafletOpensWithoutCrossings;
+//   tests/bench/README.md, coupling_stability.py).
 #include "mitralsph/core/types.hpp"
 
 namespace mitralsph {

@@ -330,7 +330,12 @@ def test_a_cancelled_task_leaves_the_rest_of_its_study_to_finish(cluster, server
     assert r.status in (200, 202), r
     assert client.wait_for(long_job, timeout=60)["status"] == "cancelled"
     # Slurm cancelled that task only.
-    (array_id, task), = task_outputs(server, long_job)
+    # (CI once found none: the study's first job had gone to Slurm alone, as a single job.)
+    outputs = task_outputs(server, long_job)
+    assert len(outputs) == 1, (outputs, sorted(p.name for p in (server.data_dir / "jobs" /
+                                                                long_job).iterdir()),
+                               server.stderr()[-3000:])
+    (array_id, task), = outputs
     state = task_states(cluster, array_id)
     assert state[f"{array_id}_{task}"] == "CANCELLED", state
     assert state[f"{array_id}_1"] in ("RUNNING", "COMPLETED"), state

@@ -441,8 +441,20 @@ void JobService::reportFinished(const std::string& id, const RunReport& r) {
 }
 
 std::vector<ActiveJob> JobService::activeJobs() {
+  // The store is read and the holds are looked up under one lock, so no study is released
+  // between the two: a job read before its siblings were stored (or before it was tagged
+  // with its study) and found released after would reach the executor alone (CI: a study's
+  // first job went to Slurm as a single job, the rest as an array).
+  std::vector<storage::ActiveRecord> rows;
+  std::vector<bool> held;
+  {
+    std::lock_guard lock(held_mutex_);
+    rows = store_.active();
+    for (const auto& row : rows) held.push_back(held_.count(row.job.id) > 0);
+  }
   std::vector<ActiveJob> out;
-  for (const auto& [job, study_id] : store_.active()) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& [job, study_id] = rows[i];
     ActiveJob a;
     a.ticket = ticketFor(job);
     a.status = job.status;
@@ -451,10 +463,7 @@ std::vector<ActiveJob> JobService::activeJobs() {
     a.study_id = study_id;
     a.scheduler_job_id = job.scheduler_job_id;
     a.scheduler_task = job.scheduler_task;
-    {
-      std::lock_guard lock(held_mutex_);
-      a.held = held_.count(job.id) > 0;
-    }
+    a.held = held[i];
     out.push_back(std::move(a));
   }
   return out;

@@ -8,7 +8,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "e2e"))  # the real-server helpers the local tests use
 
-from e2e_support import BUILD_DIR, OpenApi, Server  # noqa: E402
+from e2e_support import BUILD_DIR, OpenApi, Server, wait_until  # noqa: E402
 from slurm_cluster import SlurmCluster  # noqa: E402
 
 SOLVER_BIN = BUILD_DIR / "solver" / "mitralsph"
@@ -51,4 +51,15 @@ def server(cluster):
 def client(server):
     c = server.client()
     yield c
-    c.close()
+    # A test that failed part-way leaves its jobs behind, and they would hold the next test's
+    # slots (--slurm-max-running 2; in CI one failure failed the test after it too): what is
+    # still queued or running is cancelled, and waited for (bounded).
+    try:
+        def active():
+            return [j["id"] for status in ("queued", "running")
+                    for j in c.get(f"/v1/jobs?status={status}&page_size=100").json()["jobs"]]
+        for job_id in active():
+            c.post(f"/v1/jobs/{job_id}/cancel")
+        wait_until(lambda: not active(), 60, what="the jobs a test left to stop")
+    finally:
+        c.close()

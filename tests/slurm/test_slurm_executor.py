@@ -332,8 +332,8 @@ def test_a_cancelled_task_leaves_the_rest_of_its_study_to_finish(cluster, server
     # Slurm cancelled that task only.
     # (CI once found none: the study's first job had gone to Slurm alone, as a single job.)
     outputs = task_outputs(server, long_job)
-    assert len(outputs) == 1, (outputs, sorted(p.name for p in (server.data_dir / "jobs" /
-                                                                long_job).iterdir()),
+    folder = server.data_dir / "jobs" / long_job
+    assert len(outputs) == 1, (outputs, sorted(p.name for p in folder.iterdir()),
                                server.stderr()[-3000:])
     (array_id, task), = outputs
     state = task_states(cluster, array_id)

@@ -122,9 +122,11 @@ TEST(SceneDefaults, PaperGeometryExampleHasTheLeaflet1cmFromTheInlet) {
   EXPECT_DOUBLE_EQ(p.bodies[0].shape.max.x(), 0.0105);
   EXPECT_DOUBLE_EQ(p.bodies[0].clamp->min.x(), 0.0095);
   EXPECT_EQ(p.probes[0].at, Vec2(0.0, 0.01));
+  EXPECT_EQ(p.domain.left.sponge_width, 0.0);
   json d = defaultSceneJson(), g = readExample("paper-geometry.json");
   for (json* j : {&d, &g}) {
     (*j)["domain"].erase("length");
+    (*j)["domain"]["left"].erase("sponge");  // the paper's leaflet stands where it would reach
     (*j)["bodies"][0].erase("shape");
     (*j)["bodies"][0].erase("clamp");
     (*j).erase("probes");

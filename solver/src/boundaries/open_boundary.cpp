@@ -77,7 +77,11 @@ void OpenBoundary::prepare(ParticleSet& ps, Real t) {
     for (int r = 0; r < rows_; ++r) row_speed_[r] = inletSpeed((r + 0.5) * lattice_.dt, t);
   } else {
     // Zero-gradient outlet: each row moves with the mean normal velocity of the fluid in a
-    // band of the buffer's depth inside the domain next to it.
+    // band of the buffer's depth inside the domain next to it. (One speed for all rows, the
+    // band's mean, was tried on 2026-12-24: the leaflet's scene then ran three periods at the
+    // test resolution, but the channel without the leaflet stopped at its reversal, t =
+    // 0.525 s: the fluid by the wall reverses first, pulled away from a strip that moved with
+    // the mean, and the strip's first particle entered a hole, -13% density.)
     sum_.assign(rows_, 0);
     cnt_.assign(rows_, 0);
     Real all = 0, n_all = 0;
@@ -96,6 +100,29 @@ void OpenBoundary::prepare(ParticleSet& ps, Real t) {
   }
   for (Index i = 0; i < ps.n_real; ++i)
     if (ps.kind[i] == kind_) ps.v[i] = row_speed_[rowOf(frame_.eta(ps.x[i]))] * frame_.n;
+}
+
+void OpenBoundary::sponge(const ParticleSet& ps, Real t, Real dt, std::vector<Vec2>& u) const {
+  const Real width = side_.sponge_width;
+  if (!isInlet() || width <= 0) return;
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] != Kind::fluid) continue;
+    const Real xi = frame_.xi(ps.x[i]);
+    if (xi < 0 || xi >= width) continue;
+    const Real s = 1 - xi / width, sigma = side_.sponge_rate * s * s;
+    const Vec2 target = inletSpeed(frame_.eta(ps.x[i]), t) * frame_.n;
+    u[i] = (u[i] + dt * sigma * target) / (1 + dt * sigma);
+  }
+}
+
+void OpenBoundary::alongSide(const ParticleSet& ps, std::vector<Vec2>& d) const {
+  for (Index i = 0; i < ps.n_real; ++i)
+    if (ps.kind[i] == kind_ && frame_.xi(ps.x[i]) < 0) d[i] -= d[i].dot(frame_.n) * frame_.n;
+}
+
+void alongOpenSides(const std::vector<OpenBoundary>& open, const ParticleSet& ps,
+                    std::vector<Vec2>& d) {
+  for (const OpenBoundary& ob : open) ob.alongSide(ps, d);
 }
 
 Real OpenBoundary::inflow() const {

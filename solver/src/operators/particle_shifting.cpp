@@ -11,7 +11,10 @@ void computeShiftingDisplacement(const ParticleSet& ps, const NeighborList& nl,
 #pragma omp parallel for schedule(static) if (ps.n_real > kParallelThreshold)
   for (Index i = 0; i < ps.n_real; ++i) {
     Vec2 d = Vec2::Zero();
-    if (ps.kind[i] == Kind::fluid && sp.A > 0) {
+    const bool shifts =
+        ps.kind[i] == Kind::fluid ||
+        (sp.buffers && (ps.kind[i] == Kind::inlet_buffer || ps.kind[i] == Kind::outlet_buffer));
+    if (shifts && sp.A > 0) {
       Vec2 gradC = Vec2::Zero();
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.j[k];

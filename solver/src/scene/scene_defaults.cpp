@@ -26,7 +26,8 @@ const nlohmann::json& defaultSceneJson() {
     "left": {
       "type": "inlet",
       "profile": "uniform",
-      "velocity": {"amplitude": 0.1, "mean": 0.0, "waveform": "sine", "period": 1.0}
+      "velocity": {"amplitude": 0.1, "mean": 0.0, "waveform": "sine", "period": 1.0},
+      "sponge": {"width": 0.01, "rate": 50.0}
     },
     "right": {"type": "outlet", "pressure": 0.0},
     "bottom": {"type": "wall", "velocity": 0.0},

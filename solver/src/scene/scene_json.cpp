@@ -32,6 +32,10 @@ Side sideFromJson(const json& j) {
       side.profile = j.value("profile", "uniform") == "parabolic" ? Side::Profile::parabolic
                                                                   : Side::Profile::uniform;
       side.velocity = waveformFromJson(j.at("velocity"));
+      if (const auto it = j.find("sponge"); it != j.end() && !it->is_null()) {
+        side.sponge_width = it->at("width").get<Real>();
+        side.sponge_rate = it->value("rate", side.sponge_rate);
+      }
       break;
     case Side::Type::outlet:
       side.pressure = j.value("pressure", 0.0);

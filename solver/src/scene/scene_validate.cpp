@@ -52,8 +52,16 @@ std::optional<std::string> checkSide(JsonChecker& check, const json& domain, con
     check.object(*side, pointer, {"type", "velocity"});
     check.number(*side, pointer, "velocity", Presence::optional);
   } else if (*type == "inlet") {
-    check.object(*side, pointer, {"type", "profile", "velocity"});
+    check.object(*side, pointer, {"type", "profile", "velocity", "sponge"});
     check.enumeration(*side, pointer, "profile", {"uniform", "parabolic"}, Presence::optional);
+    const json* sponge = check.member(*side, pointer, "sponge", Presence::optional);
+    if (sponge && !sponge->is_null()) {
+      const std::string sp = childPointer(pointer, "sponge");
+      if (check.object(*sponge, sp, {"width", "rate"})) {
+        check.number(*sponge, sp, "width", Presence::required, kPositive);
+        check.number(*sponge, sp, "rate", Presence::optional, kPositive);
+      }
+    }
     if (const json* w = check.member(*side, pointer, "velocity", Presence::required)) {
       checkWaveform(check, *w, childPointer(pointer, "velocity"), false);
     }

@@ -57,6 +57,9 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   u_star_.resize(ps.size());
   for (Index i = 0; i < n; ++i)
     u_star_[i] = ps.kind[i] == Kind::fluid ? ps.v[i] + dt * (visc_[i] + g) : ps.v[i];
+  // An inlet's sponge layer relaxes u* towards the inflow (OpenBoundary::sponge); the
+  // projection then keeps it divergence-free.
+  for (const OpenBoundary& ob : w.open) ob.sponge(ps, w.t + dt, dt, u_star_);
   if (solid_) {
     // The solid's predicted velocity adds its elastic acceleration at x_n (from the velocity
     // it ended the last sub-step with); the clamp holds.
@@ -105,13 +108,15 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   sh.dt = dt;
   sh.W_dx = std::visit([&](const auto& k) { return k.W(w.disc.dx); }, w.kernel);
   sh.max_shift = 0.2 * std::min(w.disc.dx, w.disc.dy);
+  sh.buffers = true;  // the buffers shift too, along their side (alongOpenSides)
   computeInverseDensity(ps, inv_rho_);
   computeShiftingDisplacement(ps, nl, sh, inv_rho_, shift_);
+  alongOpenSides(w.open, ps, shift_);
   for (Index i = 0; i < n; ++i) {
     if (ps.kind[i] == Kind::fluid)
       ps.x[i] += 0.5 * dt * (u_xsph_[i] + u_old_[i]) + shift_[i];
     else if (ps.kind[i] == Kind::inlet_buffer || ps.kind[i] == Kind::outlet_buffer)
-      ps.x[i] += 0.5 * dt * (ps.v[i] + u_old_[i]);
+      ps.x[i] += 0.5 * dt * (ps.v[i] + u_old_[i]) + shift_[i];
   }
   ps.dropImages();
   if (solid_) {

@@ -172,6 +172,8 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
     ps.v[i] = v_old_[i] + dt * acc_[i];
     ps.rho[i] = rho_old_[i] + dt * drho_[i];
   }
+  // An inlet's sponge layer relaxes u_{n+1} towards the inflow (OpenBoundary::sponge).
+  for (const OpenBoundary& ob : w.open) ob.sponge(ps, w.t + dt, dt, ps.v);
   if (solid_) {
     // The solid over the step from x_n: sub-steps of its deviatoric stress holding the half
     // step's pressure, viscous and body-force accelerations of the fluid (the midpoint
@@ -198,15 +200,17 @@ StepReport WcsphScheme::step(World& w, Real dt, bool want_forces) {
   // stagnation points of a vortex, where the tensile instability clumps particles, were not
   // shifted at all: the Taylor-Green decay rate came out 48% high at 50^2, 0.06% with this.
   sh.speed = u_ref_;
+  sh.buffers = true;  // the buffers shift too, along their side (alongOpenSides)
   if (sh.A > 0) {
     computeInverseDensity(ps, inv_rho_);
     computeShiftingDisplacement(ps, nl, sh, inv_rho_, shift_);
+    alongOpenSides(w.open, ps, shift_);
   }
 #pragma omp parallel for schedule(static) if (parallel)
   for (Index i = 0; i < n; ++i) {
     if (!moves(ps.kind[i])) continue;
     ps.x[i] += half * ps.v[i];
-    if (sh.A > 0 && ps.kind[i] == Kind::fluid) ps.x[i] += shift_[i];
+    if (sh.A > 0) ps.x[i] += shift_[i];
   }
   ps.dropImages();
   if (solid_) {

@@ -130,8 +130,9 @@ TEST(Leaflet, OpensDownstreamWhileTheClampHoldsAndTheVolumeIsKept) {
   // The flow rate through the section 4.5 cm downstream of the leaflet (the default scene's
   // mid_channel probe) should be the inflow's: the fluid and the leaflet are incompressible,
   // so what enters leaves. Against the peak inflow rate (0.1 m/s over the half channel). The
-  // aim is the 0.7% of the channel without the leaflet (OpenChannel); this solver is not
-  // there, and the bound guards what it holds: 2.45% at t = 0.03 s, 0.4-1.6% after it
+  // aim is the channel without the leaflet's 1% (OpenChannel: 0.94%); this solver is not
+  // there, and the bound guards what it holds: 2.07% at t = 0.03 s (2.45% before the inlet's
+  // sponge and the buffers' shifting, 2026-12-24), 0.4-1.6% after it
   // (measured 2026-12-21, with the density error's mean kept in the source: isph_scheme.cpp).
   // Before that the fluid's volume drifted and the error grew in time: 7.1% at t = 0.10-0.12 s
   // (5.6% with a particle's own pressure as the difference form's

@@ -3,9 +3,10 @@
 // flow directions (the paper's sine inlet reverses for half of each period).
 //
 // The buffer is the strip -depth <= xi < 0 outside the side. Buffer particles move along the
-// side's normal only, each row (a lattice line along the side) with one speed: the prescribed
+// side's normal, each row (a lattice line along the side) with one speed: the prescribed
 // inlet velocity, or at an outlet the normal velocity of the fluid next to the row
-// (zero-gradient extrapolation). After each move:
+// (zero-gradient extrapolation), and are shifted along the side like the fluid
+// (alongOpenSides). After each move:
 //   fluid that crossed into the strip becomes buffer; buffer that crossed into the domain
 //   becomes fluid (keeping its id); buffer that left the strip's far edge is removed;
 //   and a row whose deepest particle is a spacing or more inside the far edge gets a new
@@ -62,6 +63,17 @@ class OpenBoundary {
   void exchange(ParticleSet& ps, Real dt, std::vector<char>& remove, std::vector<Spawn>& spawned);
   // The prescribed normal velocity at eta (inlet only).
   Real inletSpeed(Real eta, Real t) const;
+  // An inlet's sponge layer (Side::sponge_width > 0): the fluid's velocity u (a velocity of
+  // the step to t) within the layer relaxes towards the inlet's prescribed velocity at t,
+  //   u <- (u + dt sigma u_in) / (1 + dt sigma),  sigma = rate (1 - xi / width)^2,
+  // implicit, so any rate is stable. In the reversed half of the pulse the leaflet's jet
+  // sends its vortices back to the inlet, where the fluid slid along the buffer's lattice at
+  // 0.25-0.45 m/s and the run stopped (the default scene's second period); the layer damps
+  // them before the side, as absorbing layers do at artificial boundaries.
+  void sponge(const ParticleSet& ps, Real t, Real dt, std::vector<Vec2>& u) const;
+  // Keeps the along-side part of a displacement of this side's buffer particles (its
+  // shifting: along the side only, as the strip's far edge would push them out).
+  void alongSide(const ParticleSet& ps, std::vector<Vec2>& d) const;
 
   // Checkpoint state: each row's last two speeds.
   std::vector<Real> state() const;
@@ -96,5 +108,12 @@ class OpenBoundary {
 // left to take up the difference (balanced, the paper's scene stopped with a density drift
 // behind the leaflet's root at t = 0.0645 s; unbalanced it ran to 0.684 s).
 void prepareOpenBoundaries(std::vector<OpenBoundary>& open, ParticleSet& ps, Real t, bool balance);
+
+// The shifting of buffer particles (computeShiftingDisplacement with `buffers`), kept along
+// each one's side: an outlet's strip holds the fluid that flowed out, and without shifting it
+// slid past its neighbours and came back with pairs a fraction of a spacing apart when the
+// flow reversed (the default scene stopped at t = 1.548 s, at the outlet).
+void alongOpenSides(const std::vector<OpenBoundary>& open, const ParticleSet& ps,
+                    std::vector<Vec2>& d);
 
 }  // namespace mitralsph

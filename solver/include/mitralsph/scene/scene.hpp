@@ -53,7 +53,11 @@ struct Side {
   Real wall_velocity = 0.0;            // wall: tangential, +x for bottom/top, +y for left/right
   Profile profile = Profile::uniform;  // inlet
   Waveform velocity;                   // inlet: normal velocity into the domain
-  Real pressure = 0.0;                 // outlet
+  // inlet: a sponge layer of this width inside the side (0: none), whose rate rises to
+  // sponge_rate (1/s) at the side (OpenBoundary::sponge).
+  Real sponge_width = 0.0;
+  Real sponge_rate = 50.0;
+  Real pressure = 0.0;  // outlet
 };
 
 struct Domain {

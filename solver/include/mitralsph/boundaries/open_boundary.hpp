@@ -112,7 +112,8 @@ void prepareOpenBoundaries(std::vector<OpenBoundary>& open, ParticleSet& ps, Rea
 // The shifting of buffer particles (computeShiftingDisplacement with `buffers`), kept along
 // each one's side: an outlet's strip holds the fluid that flowed out, and without shifting it
 // slid past its neighbours and came back with pairs a fraction of a spacing apart when the
-// flow reversed (the default scene stopped at t = 1.548 s, at the outlet).
+// flow reversed (the test resolution stopped at t = 1.642 s, at the outlet; with this and the
+// inlet's sponge it runs its second period).
 void alongOpenSides(const std::vector<OpenBoundary>& open, const ParticleSet& ps,
                     std::vector<Vec2>& d);
 

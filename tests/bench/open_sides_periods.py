@@ -67,6 +67,7 @@ def one(a, cfl):
         if "diagnosis" in f:
             d = json.loads(f["diagnosis"].attrs["json"])
             r["stopped_at"] = d["particles"][0]["position"] if d.get("particles") else None
+            r["stopped_because"] = d["reason"]
     return r
 
 
@@ -93,7 +94,7 @@ def main():
         at = r.get("stopped_at")
         print("| %g | %.3f | %s | %s | %s |" % (
             r["cfl"], r["t_end"],
-            "(%.1f, %.1f) %s" % (1e3 * at[0], 1e3 * at[1], r.get("diagnosis", "")[:40])
+            "(%.1f, %.1f), %s" % (1e3 * at[0], 1e3 * at[1], r["stopped_because"])
             if at else "—",
             "; ".join("+%.2f / -%.2f" % (c["tip_downstream_mm"], c["tip_upstream_mm"])
                       for c in r["cycles"]),

@@ -190,6 +190,7 @@ int run(int argc, char** argv) {
     const RunSummary s = sim->run({}, g_stop.get_token(), obs);
     const long substeps = sim->solidSubsteps(), crossings = sim->leafletCrossings(),
                put_back = sim->leafletPutBack();
+    const double exchange_peak = sim->exchangeDensityPeak();
     sim.reset();  // closes the result file before the end is announced
     if (log) {
       nlohmann::json end = {{"event", "end"},
@@ -208,6 +209,9 @@ int run(int argc, char** argv) {
           "elastic bodies: %ld solid sub-steps, %ld fluid particles crossed a body, %ld put "
           "back out of one\n",
           substeps, crossings, put_back);
+    if (exchange_peak > 0)
+      std::printf("open sides: fluid density within 2h of them at most %.1f%% off rho0\n",
+                  100 * exchange_peak);
     switch (s.outcome) {
       case RunSummary::Outcome::finished:
         return 0;

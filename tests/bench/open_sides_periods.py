@@ -1,7 +1,9 @@
 #!/usr/bin/env /usr/bin/python3
 """Several periods of the paper's case at the leaflet test's resolution, where the open sides
 meet the reversed flow (issue 3): how far each run gets at each CFL number, where and why it
-stopped, and per period the tip's swing and the mid-channel flow rate against the inflow.
+stopped, per period the tip's swing and the mid-channel flow rate against the inflow, and the
+largest density error of the fluid in the open sides' exchange layers (within 2h of them; a run
+stops above 20% there, 10% elsewhere).
 
   /usr/bin/python3 tests/bench/open_sides_periods.py --exe build/solver/mitralsph \\
       [--periods 3] [--cfl 0.18 0.19 0.2 0.21 0.22] [--no-sponge] [--jobs 2]
@@ -64,6 +66,10 @@ def one(a, cfl):
              flow_rate=flow_rate_error(h5, T, s["domain"]["left"]["velocity"]["amplitude"],
                                        s["domain"]["height"]))
     with h5py.File(h5, "r") as f:
+        snaps = f["snapshots"]
+        last = sorted(snaps)[int(snaps.attrs["frames_complete"]) - 1]
+        r["exchange_density_peak_pct"] = 100 * float(
+            snaps[last].attrs.get("exchange_density_peak", float("nan")))
         if "diagnosis" in f:
             d = json.loads(f["diagnosis"].attrs["json"])
             r["stopped_at"] = d["particles"][0]["position"] if d.get("particles") else None
@@ -88,17 +94,19 @@ def main():
     print("sponge: %s; %d periods; %s" % ("off" if a.no_sponge else "on", a.periods,
                                            pc.machine_line()))
     print("| CFL | t reached (s) | stopped at (mm) | tip swing per period (mm) | "
-          "flow rate off the inflow per period: max / rms (% of peak) |")
-    print("|---:|---:|---|---|---|")
+          "flow rate off the inflow per period: max / rms (% of peak) | "
+          "exchange layer's density, peak (%) |")
+    print("|---:|---:|---|---|---|---:|")
     for r in rows:
         at = r.get("stopped_at")
-        print("| %g | %.3f | %s | %s | %s |" % (
+        print("| %g | %.3f | %s | %s | %s | %.1f |" % (
             r["cfl"], r["t_end"],
             "(%.1f, %.1f), %s" % (1e3 * at[0], 1e3 * at[1], r["stopped_because"])
             if at else "—",
             "; ".join("+%.2f / -%.2f" % (c["tip_downstream_mm"], c["tip_upstream_mm"])
                       for c in r["cycles"]),
-            "; ".join("%.2f / %.2f" % (q["max_pct"], q["rms_pct"]) for q in r["flow_rate"])))
+            "; ".join("%.2f / %.2f" % (q["max_pct"], q["rms_pct"]) for q in r["flow_rate"]),
+            r["exchange_density_peak_pct"]))
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump({"periods": a.periods, "sponge": not a.no_sponge, "runs": rows}, f, indent=1)

@@ -82,6 +82,9 @@ def run(exe, scene, out, threads):
     m = re.search(r"(\d+) put back out of one", text)
     if m:
         r["put_back"] = int(m.group(1))
+    m = re.search(r"within 2h of them at most ([\d.]+)% off rho0", text)
+    if m:
+        r["exchange_density_peak_pct"] = float(m.group(1))
     m = re.search(r'"message": "([^"]*)"', text)
     if m:
         r["diagnosis"] = m.group(1)
@@ -341,9 +344,10 @@ def periods(a, results):
     r.update(scene=os.path.relpath(a.scene, ROOT), periods=a.periods, threads=a.threads,
              cycles=cycle_difference(tip_track(out_h5), T))
     print("%d periods: %d particles, %d steps, t = %.3f s, %.0f s wall (%d thread%s), "
-          "%s crossings, %s put back%s" %
+          "%s crossings, %s put back, exchange layer's density peak %s%%%s" %
           (a.periods, r["particles"], r["steps"], r["t_end"], r["wall_s"], a.threads,
            "" if a.threads == 1 else "s", r.get("crossings"), r.get("put_back"),
+           r.get("exchange_density_peak_pct"),
            "; stopped: " + r["diagnosis"] if "diagnosis" in r else ""))
     print("| period | tip downstream (mm) | tip upstream (mm) | off the period before: max | rms |")
     print("|---:|---:|---:|---:|---:|")

@@ -37,7 +37,9 @@ class Result:
 
     def frame(self, k):
         """Frame k as a dict of numpy arrays plus its time and step (and, for elastic bodies
-        in a fluid, leaflet_crossings and leaflet_put_back: counts since t = 0)."""
+        in a fluid, leaflet_crossings and leaflet_put_back: counts since t = 0; for scenes with
+        open sides, exchange_density_peak: the largest |rho/rho0 - 1| of the fluid within 2h
+        of an inlet or outlet since t = 0)."""
         g = self.file["snapshots"][self.frame_names()[k]]
         out = {name: g[name][()] for name in g}
         out["time"] = float(g.attrs["time"])
@@ -45,6 +47,8 @@ class Result:
         for name in ("leaflet_crossings", "leaflet_put_back"):
             if name in g.attrs:
                 out[name] = int(g.attrs[name])
+        if "exchange_density_peak" in g.attrs:
+            out["exchange_density_peak"] = float(g.attrs["exchange_density_peak"])
         return out
 
     def times(self):

@@ -175,6 +175,8 @@ std::vector<FrameSummary> listFramesIn(hid_t file, const std::filesystem::path& 
                                  std::pair{"leaflet_put_back", &s.leaflet_put_back}})
         if (h5::hasAttribute(g, name))
           *count = static_cast<long>(h5::readScalar<std::int64_t>(g, name, path));
+      if (h5::hasAttribute(g, "exchange_density_peak"))
+        s.exchange_density_peak = h5::readScalar<double>(g, "exchange_density_peak", path);
       out.push_back(s);
     } catch (const std::runtime_error&) {
       // A frame whose metadata cannot be read is not listed; reopen() repairs the file.

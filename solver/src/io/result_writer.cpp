@@ -157,6 +157,8 @@ struct ResultWriter::Impl {
       h5::writeScalar<std::int64_t>(g.get(), "leaflet_crossings", f.leaflet_crossings, path);
       h5::writeScalar<std::int64_t>(g.get(), "leaflet_put_back", f.leaflet_put_back, path);
     }
+    if (f.has_exchange_peak)
+      h5::writeScalar<double>(g.get(), "exchange_density_peak", f.exchange_density_peak, path);
     const hid_t id = g.get();
     h5::writeArray<double>(id, "position", f.position, 2, "m", path);
     h5::writeArray<double>(id, "velocity", f.velocity, 2, "m/s", path);

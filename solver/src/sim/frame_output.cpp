@@ -43,6 +43,8 @@ void writeFrame(ResultWriter& out, const World& w, const std::vector<Vec2>& body
     f.leaflet_crossings = w.leaflet_crossings;
     f.leaflet_put_back = w.leaflet_put_back;
   }
+  f.has_exchange_peak = !w.open.empty();
+  f.exchange_density_peak = w.exchange_density_peak;
   out.writeFrame(f);
   for (std::size_t b = 0; b < w.scene.bodies.size(); ++b) {
     BodySample sample;

@@ -134,6 +134,9 @@ long Simulation::leafletCrossings() const {
 long Simulation::leafletPutBack() const {
   return state_->world.leaflet_put_back;
 }
+Real Simulation::exchangeDensityPeak() const {
+  return state_->world.exchange_density_peak;
+}
 long Simulation::solidSubsteps() const {
   return state_->world.solid_substeps;
 }
@@ -251,6 +254,9 @@ RunSummary Simulation::run(const RunLimits& limits, std::stop_token stop, RunObs
       diag = checkStability(w, tl.dt, lim);
       if (!diag && S.solid) diag = S.solid->checkSolid(w);
       if (!diag && S.substepper()) diag = S.substepper()->check(w);
+      if (!w.open.empty())
+        w.exchange_density_peak =
+            std::max(w.exchange_density_peak, exchangeLayerDensityError(w, lim.exchange_layer));
       w.leaflet_crossings += rep.crossings;
       w.leaflet_put_back += rep.put_back;
       w.solid_substeps += rep.solid_substeps;

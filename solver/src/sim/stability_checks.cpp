@@ -65,7 +65,25 @@ StabilityLimits stabilityLimits(const World& w, Real dt0) {
   lim.max_density_error = 0.1;
   lim.min_dt = 1e-4 * dt0;
   lim.escape_margin = std::max(w.disc.dx, w.disc.dy);
+  lim.exchange_layer = w.open.empty() ? 0 : 2 * w.disc.h;
+  lim.max_exchange_density_error = 2 * lim.max_density_error;
   return lim;
+}
+
+bool inExchangeLayer(const World& w, const Vec2& x, Real layer) {
+  for (const OpenBoundary& ob : w.open)
+    if (const Real xi = ob.frame().xi(x); xi >= 0 && xi < layer) return true;
+  return false;
+}
+
+Real exchangeLayerDensityError(const World& w, Real layer) {
+  const ParticleSet& ps = w.ps;
+  Real worst = 0;
+  if (w.open.empty()) return worst;
+  for (Index i = 0; i < ps.n_real; ++i)
+    if (ps.kind[i] == Kind::fluid && inExchangeLayer(w, ps.x[i], layer))
+      worst = std::max(worst, std::abs(ps.rho[i] / w.disc.rho0 - 1));
+  return worst;
 }
 
 std::optional<Diagnosis> checkStability(const World& w, Real dt, const StabilityLimits& lim) {
@@ -89,7 +107,10 @@ std::optional<Diagnosis> checkStability(const World& w, Real dt, const Stability
     const Real out = std::max({-x.x(), x.x() - L, -x.y(), x.y() - H, 0.0});
     if (out > e) escaped.add(out, i);
     const Real derr = std::abs(ps.rho[i] / rho0 - 1);
-    if (derr > lim.max_density_error) dense.add(derr, i);
+    const Real allowed = lim.exchange_layer > 0 && inExchangeLayer(w, x, lim.exchange_layer)
+                             ? lim.max_exchange_density_error
+                             : lim.max_density_error;
+    if (derr > allowed) dense.add(derr, i);
     value[i] = speed;
   }
   auto fill = [&](Offenders& o, auto f) {
@@ -114,6 +135,9 @@ std::optional<Diagnosis> checkStability(const World& w, Real dt, const Stability
   if (!dense.empty()) {
     fill(dense, [](Index, Real b) { return b; });
     lim_s << "|rho/rho0 - 1| <= " << lim.max_density_error;
+    if (lim.exchange_layer > 0)
+      lim_s << " (" << lim.max_exchange_density_error << " within " << lim.exchange_layer
+            << " m of an open side)";
     return dense.make(w, "density_drift", lim_s.str(), "fluid density drifted", value);
   }
   if (dt < lim.min_dt) {

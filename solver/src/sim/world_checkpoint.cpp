@@ -35,6 +35,7 @@ CheckpointData snapshotWorld(const World& w) {
   cp.meta["leaflet_crossings"] = w.leaflet_crossings;
   cp.meta["leaflet_put_back"] = w.leaflet_put_back;
   cp.meta["solid_substeps"] = w.solid_substeps;
+  cp.meta["exchange_density_peak"] = w.exchange_density_peak;
   cp.meta["particles"] = n;
   putVec(cp, "x", ps.x, n);
   putVec(cp, "v", ps.v, n);
@@ -122,6 +123,7 @@ void restoreWorld(World& w, const CheckpointData& cp) {
   w.leaflet_crossings = cp.meta.value("leaflet_crossings", 0L);
   w.leaflet_put_back = cp.meta.value("leaflet_put_back", 0L);
   w.solid_substeps = cp.meta.value("solid_substeps", 0L);
+  w.exchange_density_peak = cp.meta.value("exchange_density_peak", 0.0);
 }
 
 }  // namespace mitralsph

@@ -31,6 +31,10 @@ struct FrameData {
   // a body's mid-surface and those put back out of a body (sim/world.hpp).
   bool has_leaflet_counts = false;
   long leaflet_crossings = 0, leaflet_put_back = 0;
+  // Open sides (has_exchange_peak): the largest |rho / rho0 - 1| of the fluid within 2h of an
+  // inlet or outlet since t = 0 (sim/stability_checks.hpp).
+  bool has_exchange_peak = false;
+  Real exchange_density_peak = 0;
 };
 
 // One sample of a body's time series.
@@ -96,6 +100,8 @@ struct FrameSummary {
   long step = 0;
   // Elastic bodies in a fluid: FrameData's counts since t = 0 (-1 where the frame has none).
   long leaflet_crossings = -1, leaflet_put_back = -1;
+  // Open sides: FrameData's exchange_density_peak (-1 where the frame has none).
+  Real exchange_density_peak = -1;
 };
 std::vector<FrameSummary> listFrames(const std::filesystem::path& path);
 

@@ -101,6 +101,9 @@ class Simulation {
   long leafletCrossings() const;
   long leafletPutBack() const;
   long solidSubsteps() const;
+  // Open sides: the largest |rho / rho0 - 1| of the fluid in their exchange layers since t = 0
+  // (a run stops above StabilityLimits::max_exchange_density_error).
+  Real exchangeDensityPeak() const;
 
  private:
   Simulation() = default;

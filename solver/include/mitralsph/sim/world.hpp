@@ -39,6 +39,9 @@ struct World {
   // Elastic bodies in a fluid: fluid particles that crossed a body's mid-surface, those put
   // back out of a body (method.no_penetration), and solid sub-steps taken, since t = 0.
   long leaflet_crossings = 0, leaflet_put_back = 0, solid_substeps = 0;
+  // Open sides: the largest |rho / rho0 - 1| of the fluid in their exchange layers after a
+  // step, since t = 0 (sim/stability_checks.hpp).
+  Real exchange_density_peak = 0;
 
   // Derived, rebuilt each step.
   CellList cells;

@@ -329,6 +329,34 @@ def cycle_difference(tr, T):
     return rows
 
 
+def periods_chart(tr, T, r, path):
+    """The tip's x displacement against the phase t/T, one curve per period, and the inflow."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t, x = tr[:, 0], 1e3 * (tr[:, 1] - tr[0, 1])
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for k in range(int(np.ceil(t[-1] / T - 1e-9))):
+        m = (t >= k * T - 1e-9) & (t <= (k + 1) * T + 1e-9)
+        ax.plot(t[m] / T - k, x[m], lw=1.2, label="period %d" % (k + 1))
+    ph = np.linspace(0, 1, 200)
+    ax2 = ax.twinx()
+    ax2.plot(ph, 0.1 * np.sin(2 * np.pi * ph), "k:", lw=0.8)
+    ax2.set_ylabel("inflow u = 0.1 sin(2 pi t / T) (m/s, dotted)")
+    ax.set_xlabel("phase t / T")
+    ax.set_ylabel("leaflet tip, x displacement (mm)")
+    ax.set_title("Default scene, %d periods: %d particles, %d steps, %.0f s on %d thread%s. %s" %
+                 (r["periods"], r["particles"], r["steps"], r["wall_s"], r["threads"],
+                  "" if r["threads"] == 1 else "s", machine_line()), fontsize=7)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="lower left")
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print("wrote %s" % path)
+
+
 def periods(a, results):
     """--periods N: the scene run for N periods of its inlet; is the answer periodic, and does
     the run stay stable over N times the steps?"""
@@ -341,8 +369,11 @@ def periods(a, results):
         json.dump(scene, f)
     out_h5 = os.path.join(a.work, "periods.h5")
     r = run(a.exe, path, out_h5, a.threads)
+    tr = tip_track(out_h5)
     r.update(scene=os.path.relpath(a.scene, ROOT), periods=a.periods, threads=a.threads,
-             cycles=cycle_difference(tip_track(out_h5), T))
+             cycles=cycle_difference(tr, T))
+    if a.periods_chart:
+        periods_chart(tr, T, r, a.periods_chart)
     print("%d periods: %d particles, %d steps, t = %.3f s, %.0f s wall (%d thread%s), "
           "%s crossings, %s put back, exchange layer's density peak %s%%%s" %
           (a.periods, r["particles"], r["steps"], r["t_end"], r["wall_s"], a.threads,
@@ -377,6 +408,10 @@ def main():
     ap.add_argument("--periods", type=int, default=1,
                     help="run the scene for N periods of its inlet (no figures): periodicity")
     ap.add_argument("--figures", default=os.path.join(ROOT, "docs", "img", "paper_period"))
+    ap.add_argument("--periods-chart", default=os.path.join(ROOT, "docs", "img",
+                                                            "paper_periods_tip.png"),
+                    help="--periods: the tip's trajectory per period against the phase "
+                         "('' for none)")
     ap.add_argument("--work", default=tempfile.mkdtemp(prefix="mitralsph_paper_"))
     a = ap.parse_args()
     if not os.path.exists(a.exe):

@@ -4,7 +4,8 @@ method.solid_substeps "auto" (the solid sub-stepped inside each fluid step) and 
 step a solid step), for each scheme, wall time and tip trajectory side by side.
 
   /usr/bin/python3 tests/bench/solid_substeps.py [--build build] [--end 0.06]
-      [--schemes wcsph isph] [--sound-speed 20] [--cfl-ladder 0.2 0.05 0.02] [--out DIR]
+      [--schemes wcsph isph] [--sound-speed 20] [--cfl-ladder 0.2 0.05 0.02 [--against-off]]
+      [--shear-modulus G] [--out DIR]
 
 Prints, per scheme, the speed-up and the largest tip-trajectory difference relative to the
 tip's largest displacement (issue 3 asks for 1%), or where a run stopped and why, and each
@@ -20,7 +21,10 @@ fluid's first column behind the leaflet), before the elastic rows' own continuit
 --cfl-ladder (ISPH, "auto"): the same scene at each CFL number, fewer solid sub-steps per
 fluid step as the fluid step shrinks, and each run's largest tip-trajectory difference from
 the smallest CFL's: how much the answer depends on the sub-cycling's ratio where "off" itself
-cannot run (with the fluid's own time error in it too).
+cannot run (with the fluid's own time error in it too). With --against-off each rung is set
+against ISPH's "off" instead (where "off" runs: a softer leaflet, --shear-modulus 12000, to
+0.06 s), which shows whether the sub-cycled answer goes to the un-sub-cycled one as the fluid
+step shrinks to the solid's.
 """
 import argparse
 import json
@@ -102,6 +106,8 @@ def main():
                     help="the leaflet's G in Pa (default: the scene's, Table I's 1.2 MPa)")
     ap.add_argument("--cfl-ladder", type=float, nargs="*", default=[],
                     help="ISPH auto at these CFL numbers instead of auto against off")
+    ap.add_argument("--against-off", action="store_true",
+                    help="with --cfl-ladder: also run ISPH \"off\" and set each rung against it")
     ap.add_argument("--out", default=tempfile.mkdtemp(prefix="mitralsph_substeps_"))
     a = ap.parse_args()
     exe = os.path.join(a.build, "solver", "mitralsph")
@@ -114,7 +120,8 @@ def main():
     if a.shear_modulus is not None:
         bodies[0]["material"]["shear_modulus"] = a.shear_modulus
     if a.cfl_ladder:
-        return cfl_ladder(exe, bodies, sorted(a.cfl_ladder, reverse=True), a.end, a.out)
+        return cfl_ladder(exe, bodies, sorted(a.cfl_ladder, reverse=True), a.end, a.out,
+                          a.against_off)
     rows = []
     print("| scheme | auto: wall (s) | off: wall (s) | speed-up | tip trajectory, largest "
           "auto-off difference / largest displacement | bending wave, auto / off |")
@@ -151,24 +158,31 @@ def waves(r):
     return " / ".join(wave_text(r[m]) for m in ("auto", "off"))
 
 
-def cfl_ladder(exe, bodies, cfls, end, out):
+def cfl_ladder(exe, bodies, cfls, end, out, against_off=False):
     rows = [run(exe, bodies, "isph", 0, "auto", end, out, cfl) for cfl in cfls]
     ref = rows[-1]
+    name = "CFL %g's" % cfls[-1]
+    if against_off:
+        ref = run(exe, bodies, "isph", 0, "off", end, out)
+        name = '"off"\'s (%s fluid steps, %.1f s)' % (ref["steps"], ref["wall_s"])
+        rows.append(ref)
     print("| CFL | fluid steps | solid sub-steps per fluid step | wall (s) | tip trajectory, "
-          "largest difference from CFL %g's / its largest displacement | bending wave |"
-          % cfls[-1])
+          "largest difference from %s / its largest displacement | bending wave |" % name)
     print("|---:|---:|---:|---:|---|---|")
     for r in rows:
         if not r["finished"] or not ref["finished"]:
             what = "stopped at t = %s s (step %s): %s" % (r["t_reached"], r["steps"],
                                                          r["diagnosis"])
+        elif r is ref and against_off:
+            what = "—"
         else:
             diff, disp = track_difference(r["track"], ref["track"])
             r["difference"] = float(diff / disp)
             what = "%.2f%% (%.3g of %.3g mm)" % (100 * diff / disp, 1e3 * diff, 1e3 * disp)
         per = r["solid_substeps"] / r["steps"] if r["steps"] and r["solid_substeps"] else 0
-        print("| %g | %s | %.0f | %.1f | %s | %s |" % (r["cfl"], r["steps"], per, r["wall_s"],
-                                                   what, wave_text(r)), flush=True)
+        cfl = "off" if r["cfl"] is None else "%g" % r["cfl"]
+        print("| %s | %s | %.0f | %.1f | %s | %s |" % (cfl, r["steps"], per, r["wall_s"], what,
+                                                   wave_text(r)), flush=True)
     with open(os.path.join(out, "solid_substeps_cfl.json"), "w") as f:
         json.dump(rows, f, indent=1)
     print("results: %s" % os.path.join(out, "solid_substeps_cfl.json"))

@@ -6,10 +6,12 @@ largest density error of the fluid in the open sides' exchange layers (within 2h
 stops above 20% there, 10% elsewhere).
 
   /usr/bin/python3 tests/bench/open_sides_periods.py --exe build/solver/mitralsph \\
-      [--periods 3] [--cfl 0.18 0.19 0.2 0.21 0.22] [--no-sponge] [--jobs 2]
+      [--periods 3] [--cfl 0.18 0.19 0.2 0.21 0.22] [--no-sponge] [--length 0.29] [--jobs 2]
 
 The scene is the default one with the fluid at 1 mm and the leaflet at 0.25 mm (2 across),
-outputs every 0.05 s; `--no-sponge` removes the inlet's sponge layer (`domain.left.sponge`).
+outputs every 0.05 s; `--no-sponge` removes the inlet's sponge layer (`domain.left.sponge`),
+`--length` sets the channel's length (`domain.length`, default the scene's 0.19 m; the probes
+stay where they are).
 One thread per run, `--jobs` runs at once. Writes tests/bench/results/open_sides_periods.json
 (or --out). Needs Debian's python3-h5py and python3-numpy.
 """
@@ -28,7 +30,7 @@ import paper_case as pc
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def scene(cfl, periods, sponge):
+def scene(cfl, periods, sponge, length=None):
     with open(os.path.join(pc.ROOT, "api", "examples", "default.json")) as f:
         s = json.load(f)
     s["bodies"][0]["dx"] = 2.5e-4
@@ -37,6 +39,8 @@ def scene(cfl, periods, sponge):
                      output_interval=0.05, cfl=cfl)
     if not sponge:
         s["domain"]["left"].pop("sponge", None)
+    if length is not None:
+        s["domain"]["length"] = length
     return s
 
 
@@ -55,7 +59,7 @@ def flow_rate_error(h5, T, amplitude, height):
 
 
 def one(a, cfl):
-    s = scene(cfl, a.periods, not a.no_sponge)
+    s = scene(cfl, a.periods, not a.no_sponge, a.length)
     path = os.path.join(a.work, "cfl%g.json" % cfl)
     with open(path, "w") as f:
         json.dump(s, f)
@@ -83,6 +87,7 @@ def main():
     ap.add_argument("--periods", type=int, default=3)
     ap.add_argument("--cfl", type=float, nargs="+", default=[0.18, 0.19, 0.2, 0.21, 0.22])
     ap.add_argument("--no-sponge", action="store_true")
+    ap.add_argument("--length", type=float, default=None, help="domain.length (m)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--work", default=tempfile.mkdtemp(prefix="mitralsph_periods_"))
     ap.add_argument("--out", default=os.path.join(HERE, "results", "open_sides_periods.json"))
@@ -91,8 +96,8 @@ def main():
         sys.exit("needs %s (build first, or --exe)" % a.exe)
     with ThreadPoolExecutor(a.jobs) as pool:
         rows = list(pool.map(lambda c: one(a, c), a.cfl))
-    print("sponge: %s; %d periods; %s" % ("off" if a.no_sponge else "on", a.periods,
-                                           pc.machine_line()))
+    print("sponge: %s; %d periods; channel %s m; %s" % (
+        "off" if a.no_sponge else "on", a.periods, a.length or "0.19", pc.machine_line()))
     print("| CFL | t reached (s) | stopped at (mm) | tip swing per period (mm) | "
           "flow rate off the inflow per period: max / rms (% of peak) | "
           "exchange layer's density, peak (%) |")
@@ -109,7 +114,8 @@ def main():
             r["exchange_density_peak_pct"]))
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
-        json.dump({"periods": a.periods, "sponge": not a.no_sponge, "runs": rows}, f, indent=1)
+        json.dump({"periods": a.periods, "sponge": not a.no_sponge, "length": a.length,
+                   "runs": rows}, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -35,4 +35,15 @@ void initialDensityOffsets(const ParticleSet& ps, const std::vector<Real>& rest,
     if (ps.kind[i] == Kind::elastic || ps.kind[i] == Kind::fluid) offset[i] = ps.rho[i] - rest[i];
 }
 
+void fadeDensityOffsets(const ParticleSet& ps, const NeighborList& nl, Real keep,
+                        std::vector<Real>& offset) {
+  for (Index i = 0; i < ps.n_real; ++i) {
+    if (ps.kind[i] != Kind::fluid || offset[i] == 0) continue;
+    bool beside = false;
+    for (Index k = nl.begin(i); k < nl.end(i) && !beside; ++k)
+      beside = ps.kind[nl.j[k]] == Kind::elastic;
+    if (!beside) offset[i] *= keep;
+  }
+}
+
 }  // namespace mitralsph

@@ -45,7 +45,14 @@ StepReport IsphScheme::step(World& w, Real dt, bool want_forces) {
   const Index n = ps.n_real;
   if (solid_) {
     setShieldVelocity(ps, w.solid, surfaces_, ps.v, shield_);
-    if (w.step == 0) initialDensityOffsets(ps, rest_, w.solid.density_offset);
+    // The summation's error at t = 0 is measured once; a fluid particle's share of it fades
+    // once the particle has left the bodies, over kOffsetFadeSteps reference steps (a 2.5%
+    // offset then changes the source by ~0.1% per step, no kick).
+    if (w.step == 0)
+      initialDensityOffsets(ps, rest_, w.solid.density_offset);
+    else
+      fadeDensityOffsets(ps, nl, std::exp(-dt / (kOffsetFadeSteps * relaxation_dt_)),
+                         w.solid.density_offset);
   }
 
   // 1. Predictor (Eqs. 14, 17): u* = u_t + dt (T_f + g) for the fluid; boundaries keep

@@ -27,4 +27,14 @@ void computeContinuumDensity(const ParticleSet& ps, const NeighborList& nl, Real
 void initialDensityOffsets(const ParticleSet& ps, const std::vector<Real>& rest,
                            std::vector<Real>& offset);
 
+// The offsets of fluid particles that no longer see an elastic particle are multiplied by
+// `keep` (in [0, 1]): the summation's error beside a body stays beside the body, and a fluid
+// particle that started there carried it along. Measured (2026-12-24, the leaflet test's
+// scene in a channel 0.29 m long, CFL 0.2): a particle that started beside the leaflet with a
+// 2.2% deficit was held 2% light by its offset for 1.7 s, then, by the symmetry line 12 cm
+// downstream, its neighbours moved away and the run stopped at t = 1.714 s with it 10% light;
+// with the offsets fading it runs its three periods.
+void fadeDensityOffsets(const ParticleSet& ps, const NeighborList& nl, Real keep,
+                        std::vector<Real>& offset);
+
 }  // namespace mitralsph

@@ -49,6 +49,9 @@ class IsphScheme {
   Reprojection reproject(World& w, Real dt, bool correct_solid = true);
 
  private:
+  // Over how many reference steps a fluid particle's density offset fades once it has left
+  // the bodies (fadeDensityOffsets).
+  static constexpr Real kOffsetFadeSteps = 20;
   Real mu_, rho0_;
   Real relaxation_dt_ = 0;  // referenceTimeStep at the step's start: the density error's time
   PressureSolver pressure_;

@@ -94,6 +94,7 @@ def main():
     a = ap.parse_args()
     if not os.path.exists(a.exe):
         sys.exit("needs %s (build first, or --exe)" % a.exe)
+    os.makedirs(a.work, exist_ok=True)
     with ThreadPoolExecutor(a.jobs) as pool:
         rows = list(pool.map(lambda c: one(a, c), a.cfl))
     print("sponge: %s; %d periods; channel %s m; %s" % (

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace mitralsph {
 
@@ -51,8 +52,9 @@ void World::rebuildNeighbourhood() {
   }
   // The layout is unchanged when no particle was added, removed or moved in the arrays:
   // a cheap signature of the id sequence detects exchanges at open boundaries.
-  ParticleId sig = ps.n_real;
-  for (Index i = 0; i < ps.n_real; i += 97) sig = sig * 31 + ps.id[i];
+  // (Unsigned: the signature wraps around, which a signed product may not.)
+  std::uint64_t sig = static_cast<std::uint64_t>(ps.n_real);
+  for (Index i = 0; i < ps.n_real; i += 97) sig = sig * 31 + static_cast<std::uint64_t>(ps.id[i]);
   layout_unchanged = !reorder && sig == layout_signature_;
   layout_signature_ = sig;
   images.build(ps);

@@ -1,6 +1,7 @@
 #pragma once
 // Everything that evolves in a run, plus the derived per-step structures (images, cells,
 // neighbour list) that are rebuilt from it in a fixed order at the start of every step.
+#include <cstdint>
 #include <vector>
 
 #include "mitralsph/boundaries/image_boundaries.hpp"
@@ -47,7 +48,7 @@ struct World {
   CellList cells;
   NeighborList nl;
   bool layout_unchanged = false;  // same real particles in the same order as last step
-  ParticleId layout_signature_ = -1;
+  std::uint64_t layout_signature_ = ~std::uint64_t{0};
 
   // Sizes `solid` for the elastic particles of ps (reference state = now, zero stress, clamp
   // from each body's clamp shape); leaves it empty when there are none.

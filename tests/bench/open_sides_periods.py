@@ -66,7 +66,8 @@ def one(a, cfl):
     h5 = path[:-5] + ".h5"
     r = pc.run(a.exe, path, h5, 1)
     T = s["domain"]["left"]["velocity"]["period"]
-    r.update(cfl=cfl, cycles=pc.cycle_difference(pc.tip_track(h5), T),
+    r.update(cfl=cfl, length_m=s["domain"]["length"],
+             cycles=pc.cycle_difference(pc.tip_track(h5), T),
              flow_rate=flow_rate_error(h5, T, s["domain"]["left"]["velocity"]["amplitude"],
                                        s["domain"]["height"]))
     with h5py.File(h5, "r") as f:
@@ -97,8 +98,8 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     with ThreadPoolExecutor(a.jobs) as pool:
         rows = list(pool.map(lambda c: one(a, c), a.cfl))
-    print("sponge: %s; %d periods; channel %s m; %s" % (
-        "off" if a.no_sponge else "on", a.periods, a.length or "0.19", pc.machine_line()))
+    print("sponge: %s; %d periods; channel %g m; %s" % (
+        "off" if a.no_sponge else "on", a.periods, rows[0]["length_m"], pc.machine_line()))
     print("| CFL | t reached (s) | stopped at (mm) | tip swing per period (mm) | "
           "flow rate off the inflow per period: max / rms (% of peak) | "
           "exchange layer's density, peak (%) |")

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include "mitralsph/operators/coupling_operators.hpp"
 #include "mitralsph/scene/scene_json.hpp"
@@ -17,28 +17,40 @@ namespace mitralsph {
 namespace {
 
 // The paper's scene at the leaflet test's resolution (fluid 1 mm, leaflet 0.25 mm).
-World leafletScene() {
-  std::ifstream in(MITRALSPH_SOURCE_DIR "/api/examples/default.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+nlohmann::json leafletSceneJson() {
+  nlohmann::json j = defaultSceneJson();
   j["resolution"]["dx"] = 1e-3;
   j["bodies"][0]["dx"] = 2.5e-4;
-  const Scene scene = loadScene(j);
+  return j;
+}
+
+World leafletScene() {
+  const Scene scene = loadScene(leafletSceneJson());
   World w(scene, buildParticles(scene));
   w.rebuildNeighbourhood();
   return w;
 }
 
-// Distance from p to the leaflet's rectangle (x in [0.05, 0.0505], y in [0, 0.019]).
-Real distanceToLeaflet(const Vec2& p) {
-  const Real dx = std::max({0.05 - p.x(), 0.0, p.x() - 0.0505});
-  const Real dy = std::max({0.0 - p.y(), 0.0, p.y() - 0.019});
-  return std::hypot(dx, dy);
+// The leaflet's rectangle (the scene's bodies[0].shape) and a point's distance from it.
+struct Rect {
+  Real x0, y0, x1, y1;
+  Real distance(const Vec2& p) const {
+    return std::hypot(std::max({x0 - p.x(), 0.0, p.x() - x1}),
+                      std::max({y0 - p.y(), 0.0, p.y() - y1}));
+  }
+};
+
+Rect leafletRect() {
+  const nlohmann::json scene = leafletSceneJson();
+  const nlohmann::json& shape = scene["bodies"][0]["shape"];
+  return {shape["min"][0], shape["min"][1], shape["max"][0], shape["max"][1]};
 }
 
 TEST(DensityOffsets, FadeForFluidThatNoLongerSeesABodyAndStayBesideIt) {
   World w = leafletScene();
   const ParticleSet& ps = w.ps;
   const Real two_h = 2 * w.disc.h;
+  const Rect leaflet = leafletRect();
   std::vector<Real> offset(ps.n_real, 0.02);
   fadeDensityOffsets(ps, w.nl, 0.5, offset);
   long beside = 0, away = 0, solid = 0;
@@ -52,7 +64,7 @@ TEST(DensityOffsets, FadeForFluidThatNoLongerSeesABodyAndStayBesideIt) {
       EXPECT_DOUBLE_EQ(offset[i], 0.02) << "only fluid offsets fade";
       continue;
     }
-    const Real d = distanceToLeaflet(ps.x[i]);
+    const Real d = leaflet.distance(ps.x[i]);
     if (d < 0.75 * two_h) {  // well inside the kernel of the leaflet's particles
       EXPECT_DOUBLE_EQ(offset[i], 0.02) << "beside the leaflet at d = " << d;
       ++beside;
